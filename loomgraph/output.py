@@ -1,0 +1,266 @@
+"""Writing the results of a run to a folder, atomically.
+
+Every file is written to a temporary file in the destination folder, flushed to
+disk and then moved over the destination with :func:`os.replace`, so a reader
+sees either the old file or the complete new one, never a partial file, even if
+the run is interrupted.
+
+:func:`write_result` writes, into the output folder:
+
+* ``frames.csv`` — one row per frame: ``frame``, ``time_s`` and one column per
+  scalar output (flags as 0/1, NaN as an empty field);
+* ``outputs.npz`` — the frame-valued outputs (one array per output), if any;
+* ``probes.npz`` — the probed ports, keyed ``"node.port"``, if any;
+* ``nmp.png`` — a plot of the scalar outputs (see :mod:`loomgraph.plot`);
+* ``result.json`` — the summary and the per-frame scalar outputs.
+
+``result.json`` is written last, so its presence means the other files of that
+run are complete.  An ``outputs.npz``, ``probes.npz`` or ``nmp.png`` left in the
+folder by an earlier run that this run does not produce is removed, so the
+folder never mixes files from two runs.
+
+A failure to write (a read-only folder, a full disk) raises
+:class:`loomgraph.errors.LoomgraphError` with a one-line message naming the file.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+import zipfile
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from loomgraph.errors import LoomgraphError
+from loomgraph.result import Result
+
+RESULT_JSON = "result.json"
+FRAMES_CSV = "frames.csv"
+OUTPUTS_NPZ = "outputs.npz"
+PROBES_NPZ = "probes.npz"
+PLOT_PNG = "nmp.png"
+
+
+# --------------------------------------------------------------------------- atomic writes
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
+    """Write ``data`` to ``path`` so that readers never see a partial file.
+
+    The bytes go to a temporary file in the same folder, which is flushed and
+    fsynced and then renamed over ``path`` with :func:`os.replace`.  The new file
+    gets the usual permissions for a new file (0666 minus the umask).  On any
+    failure the temporary file is removed, ``path`` is left as it was, and
+    :class:`LoomgraphError` is raised.
+    """
+    path = Path(path)
+    folder = path.parent
+    tmp_name = None
+    try:
+        fd, tmp_name = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as handle:
+                handle.write(data)
+                handle.flush()
+                os.fsync(handle.fileno())
+                if hasattr(os, "fchmod"):
+                    os.fchmod(handle.fileno(), 0o666 & ~_umask())
+            os.replace(tmp_name, path)
+            tmp_name = None
+        finally:
+            if tmp_name is not None:
+                try:
+                    os.unlink(tmp_name)
+                except OSError:
+                    pass
+    except OSError as exc:
+        raise LoomgraphError(f"{path}: cannot write ({exc.strerror or exc}); choose an output "
+                             f"folder you can write to") from None
+    _fsync_folder(folder)
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> None:
+    """Write ``text`` to ``path`` as UTF-8, atomically (see :func:`atomic_write_bytes`)."""
+    atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def _umask() -> int:
+    """The process umask, read without changing it where the OS allows."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as status:
+            for line in status:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _fsync_folder(folder: Path) -> None:
+    """Make a rename durable by syncing the folder entry (POSIX only; best effort)."""
+    if os.name != "posix":
+        return
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+# --------------------------------------------------------------------------- result files
+
+
+def write_result(result: Result, out_dir: str | os.PathLike, *, plot: bool = True) -> dict[str, Path]:
+    """Write ``result`` into ``out_dir`` (created if needed) and return the files written.
+
+    The returned mapping is keyed by file kind — ``"json"``, ``"csv"``,
+    ``"outputs"``, ``"probes"``, ``"plot"`` — and holds only the files this call
+    wrote (``outputs`` and ``probes`` only when there is something to store,
+    ``plot`` only when ``plot`` is true).  See the module docstring for the
+    contents of each file.  Raises :class:`LoomgraphError` if the folder cannot
+    be created or written.
+    """
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise LoomgraphError(f"{out}: exists and is not a folder; choose another output "
+                             f"folder") from None
+    except OSError as exc:
+        raise LoomgraphError(f"{out}: cannot create the output folder ({exc.strerror or exc})") from None
+
+    scalars = result.scalar_outputs()
+    for name, values in scalars.items():
+        if values.shape[0] != result.frames:
+            raise ValueError(f"output {name!r} has {values.shape[0]} values but the result has "
+                             f"{result.frames} frames")
+    written: dict[str, Path] = {}
+
+    written["csv"] = out / FRAMES_CSV
+    atomic_write_text(written["csv"], _frames_csv(result, scalars))
+
+    optional = {
+        "outputs": (out / OUTPUTS_NPZ, result.frame_outputs()),
+        "probes": (out / PROBES_NPZ, dict(result.probes)),
+    }
+    for kind, (path, arrays) in optional.items():
+        if arrays:
+            atomic_write_bytes(path, _npz_bytes(arrays))
+            written[kind] = path
+        else:
+            _remove_stale(path)
+
+    if plot:
+        from loomgraph.plot import plot_result
+
+        written["plot"] = out / PLOT_PNG
+        atomic_write_bytes(written["plot"], plot_result(result))
+    else:
+        _remove_stale(out / PLOT_PNG)
+
+    written["json"] = out / RESULT_JSON
+    summary = {
+        "graph": result.graph,
+        "frames": int(result.frames),
+        "fps": result.fps,
+        "alarm_frame": result.alarm_frame,
+        "source": result.source,
+        "params": result.params,
+        "thresholds": result.thresholds,
+        "outputs": {name: values for name, values in scalars.items()},
+        "frame_outputs": sorted(result.frame_outputs()),
+        "probes": sorted(result.probes),
+        "files": {kind: path.name for kind, path in written.items()},
+    }
+    text = json.dumps(to_jsonable(summary), indent=1, allow_nan=False) + "\n"
+    atomic_write_text(written["json"], text)
+    return written
+
+
+def to_jsonable(value):
+    """Convert ``value`` to plain JSON types: numpy scalars and arrays become
+    numbers, bools and lists, NaN and infinity become None, paths become
+    strings, and anything else unknown becomes its ``str``."""
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    if isinstance(value, np.ndarray):
+        return to_jsonable(value.tolist())
+    if isinstance(value, np.generic):
+        return to_jsonable(value.item())
+    if isinstance(value, int):
+        return int(value)
+    if isinstance(value, float):
+        return float(value) if math.isfinite(value) else None
+    if isinstance(value, Mapping):
+        return {str(k): to_jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, set, frozenset)):
+        return [to_jsonable(v) for v in value]
+    if isinstance(value, os.PathLike):
+        return os.fspath(value)
+    if hasattr(value, "model_dump"):  # pydantic models
+        return to_jsonable(value.model_dump())
+    return str(value)
+
+
+def _frames_csv(result: Result, scalars: dict[str, np.ndarray]) -> str:
+    """The per-frame table: frame, time_s and one column per scalar output."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["frame", "time_s", *scalars])
+    fps = float(result.fps) if result.fps else None
+    columns = [np.asarray(v).reshape(-1) for v in scalars.values()]
+    for frame in range(int(result.frames)):
+        time_s = _csv_number(frame / fps) if fps else ""
+        writer.writerow([frame, time_s, *(_csv_number(column[frame]) for column in columns)])
+    return buffer.getvalue()
+
+
+def _csv_number(value) -> str:
+    """One CSV cell: bools as 0/1, integers as is, floats in shortest form, NaN empty."""
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, bool):
+        return "1" if value else "0"
+    if isinstance(value, int):
+        return str(value)
+    value = float(value)
+    return repr(value) if math.isfinite(value) else ""
+
+
+def _npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
+    """An uncompressed .npz archive of ``arrays`` as bytes, readable by ``numpy.load``.
+
+    The archive is built member by member (as ``numpy.savez`` does) rather than
+    through ``numpy.savez(**arrays)``, so that any key works, including ones that
+    clash with that function's own argument names such as ``file``.
+    """
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as archive:
+        for key, value in arrays.items():
+            with archive.open(f"{key}.npy", "w", force_zip64=True) as member:
+                np.lib.format.write_array(member, np.asanyarray(value), allow_pickle=False)
+    return buffer.getvalue()
+
+
+def _remove_stale(path: Path) -> None:
+    """Remove a file an earlier run left behind, if it is there."""
+    try:
+        path.unlink()
+    except FileNotFoundError:
+        pass
+    except OSError as exc:
+        raise LoomgraphError(f"{path}: cannot remove the file of an earlier run "
+                             f"({exc.strerror or exc}); remove it by hand") from None
