@@ -180,6 +180,7 @@ def write_result(result: Result, out_dir: str | os.PathLike, *, plot: bool = Tru
         "source": result.source,
         "params": result.params,
         "thresholds": result.thresholds,
+        "elapsed_s": getattr(result, "elapsed_s", None),
         "outputs": {name: values for name, values in scalars.items()},
         "frame_outputs": sorted(result.frame_outputs()),
         "probes": sorted(result.probes),
