@@ -26,6 +26,7 @@ class Result:
     source: str | None = None
     params: dict[str, object] = field(default_factory=dict)
     thresholds: dict[str, float] = field(default_factory=dict)
+    elapsed_s: float | None = None
 
     def scalar_outputs(self) -> dict[str, np.ndarray]:
         """The outputs with one number per frame (scalar and flag ports)."""

@@ -1,0 +1,58 @@
+"""B1 ON/OFF neural competition (thesis eq. 3.18–3.22) and its summing ablation."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from numba import njit
+
+from loomgraph import Layer, LayerParams, Port, param
+
+
+@njit(cache=True, nogil=True)
+def competition_kernel(on, off, mp, ss_on, ss_off, compete, c_min_floor):
+    total_on = 0.0
+    total_off = 0.0
+    h, w = on.shape
+    for y in range(h):
+        for x in range(w):
+            total_on += on[y, x]
+            total_off += off[y, x]
+    ss_on[0] = total_on
+    ss_off[0] = total_off
+    if not compete:
+        mp[0] = total_on + total_off
+        return
+    c_max = max(total_on, total_off)
+    c_min = min(total_on, total_off)
+    if c_min <= c_min_floor:
+        mp[0] = c_max - c_min
+    else:
+        mp[0] = c_max / c_min - 1.0
+
+
+class Competition(Layer):
+    """B1 ON/OFF neural competition (thesis eq. 3.18–3.22).
+
+    ``SS_on = Σ Ŝ_on``, ``SS_off = Σ Ŝ_off`` (3.18–3.19); ``C_max``, ``C_min`` are
+    their max and min (3.20–3.21);
+    ``MP = C_max − C_min`` if ``C_min ≤ 1`` else ``C_max / C_min − 1`` (3.22).
+    ``mode: sum`` is the ablation without competition: ``MP = SS_on + SS_off``.
+    """
+
+    name = "competition"
+    inputs = {"on": Port("frame", "ON channel Ŝ_on"), "off": Port("frame", "OFF channel Ŝ_off")}
+    outputs = {"mp": Port("scalar", "membrane potential MP"),
+               "ss_on": Port("scalar", "summed ON excitation SS_on"),
+               "ss_off": Port("scalar", "summed OFF excitation SS_off")}
+
+    class Params(LayerParams):
+        mode: Literal["competition", "sum"] = param(
+            "competition", doc="competition (3.22) or sum (ablation without competition)")
+        c_min_floor: float = param(1.0, ge=0, doc="C_min at or below which MP = C_max − C_min")
+
+    @staticmethod
+    def constants(params, context):
+        return (params.mode == "competition", float(params.c_min_floor))
+
+    kernel = competition_kernel

@@ -1,0 +1,50 @@
+"""D1 denoising D layer (thesis eq. 3.6–3.14)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from loomgraph import Layer, LayerParams, Port, param
+
+from .stencil import MEAN9, correlate3x3
+
+
+@njit(cache=True, nogil=True)
+def denoise_kernel(e, d, weights, delta_c, t_c):
+    h, w = e.shape
+    a = np.empty((h, w), dtype=np.float32)
+    correlate3x3(e, weights, a)
+    peak = np.float32(-np.inf)
+    for y in range(h):
+        for x in range(w):
+            if a[y, x] > peak:
+                peak = a[y, x]
+    scale = np.float32(1.0) / (np.float32(delta_c) + peak)
+    for y in range(h):
+        for x in range(w):
+            v = a[y, x] * scale * e[y, x]
+            d[y, x] = v if v >= t_c else np.float32(0.0)
+
+
+class Denoise(Layer):
+    """D1 denoising D layer (thesis eq. 3.6–3.14).
+
+    ``A = E ⊛ MEAN9`` (3.6–3.8); passing coefficient ``P_E = A / (Δc + max A)``
+    (3.9–3.10); ``D_E = P_E · E`` (3.11–3.12); keep ``D_E`` where ``D_E ≥ T_c``,
+    else 0 (3.13–3.14).  The same layer serves E and I cells.
+    """
+
+    name = "denoise"
+    inputs = {"e": Port("frame", "excitation (or inhibition) E of one channel")}
+    outputs = {"d": Port("frame", "denoised excitation D")}
+
+    class Params(LayerParams):
+        delta_c: float = param(0.01, gt=0, doc="Δc keeping the denominator away from zero")
+        t_c: float = param(10.0, ge=0, doc="threshold T_c on the luminance change (grey levels)")
+
+    @staticmethod
+    def constants(params, context):
+        return (MEAN9, np.float32(params.delta_c), np.float32(params.t_c))
+
+    kernel = denoise_kernel

@@ -1,0 +1,43 @@
+"""B7 feed-forward inhibition (thesis eq. 3.26–3.28, 6.26)."""
+
+from __future__ import annotations
+
+from numba import njit
+
+from loomgraph import Layer, LayerParams, Port, param
+
+
+@njit(cache=True, nogil=True)
+def ffi_kernel(p, ffi, inhibit, n_cell, threshold, enabled):
+    total = 0.0
+    h, w = p.shape
+    for y in range(h):
+        for x in range(w):
+            total += abs(p[y, x])
+    ffi[0] = total / n_cell
+    inhibit[0] = enabled and ffi[0] > threshold
+
+
+class FeedForwardInhibition(Layer):
+    """B7 feed-forward inhibition (thesis eq. 3.26–3.28, 6.26).
+
+    ``FFI(t) = Σ |P(t − 1)| / n_cell``: feed the input through a ``delay: 1``
+    edge.  When ``FFI > T_FFI`` (10) and the layer is enabled, ``inhibit`` is
+    true and suppresses that frame's spike.  Off in the chapter-3 experiments,
+    on in chapter 6 and in Yue & Rind.
+    """
+
+    name = "feed_forward_inhibition"
+    inputs = {"p": Port("frame", "photoreceptor output, one frame delayed")}
+    outputs = {"ffi": Port("scalar", "mean absolute luminance change"),
+               "inhibit": Port("flag", "suppress this frame's spike")}
+
+    class Params(LayerParams):
+        threshold: float = param(10.0, ge=0, doc="T_FFI on the mean absolute change")
+        enabled: bool = param(True, doc="switch FFI on or off")
+
+    @staticmethod
+    def constants(params, context):
+        return (float(context.n_cell), float(params.threshold), bool(params.enabled))
+
+    kernel = ffi_kernel

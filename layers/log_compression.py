@@ -1,0 +1,41 @@
+"""D4 log compression of the S layer (thesis eq. 3.17)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from loomgraph import Layer, LayerParams, Port, param
+
+
+@njit(cache=True, nogil=True)
+def log_compression_kernel(s, out, lam):
+    h, w = s.shape
+    for y in range(h):
+        for x in range(w):
+            v = s[y, x]
+            out[y, x] = lam * math.log10(np.float32(1.0) + v) if v > 0 else np.float32(0.0)
+
+
+class LogCompression(Layer):
+    """D4 log compression of the S layer (thesis eq. 3.17).
+
+    ``Ŝ = λ · log10(1 + S)`` with ``λ = 50``.  [choice] ``1 + S`` keeps Ŝ ≥ 0 and
+    equals ``λ·log10(S)`` for the large S the thesis discusses.  S is expected
+    to be non-negative (TPM rectifies it); negative values give 0.
+    """
+
+    name = "log_compression"
+    inputs = {"s": Port("frame", "summation S (non-negative)")}
+    outputs = {"s_hat": Port("frame", "compressed Ŝ")}
+
+    class Params(LayerParams):
+        lam: float = param(50.0, gt=0, doc="λ scaling the compressed output")
+
+    @staticmethod
+    def constants(params, context):
+        return (np.float32(params.lam),)
+
+    kernel = log_compression_kernel

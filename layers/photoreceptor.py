@@ -1,0 +1,48 @@
+"""R1 photoreceptor: persistent luminance change (thesis eq. 3.1–3.3)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from loomgraph import Layer, LayerParams, Port, param
+
+
+@njit(cache=True, nogil=True)
+def photoreceptor_kernel(luminance, p, t, weights):
+    n = min(weights.shape[0], t)  # L'(t-k) exists only for t - k >= 1
+    h, w = p.shape
+    for y in range(h):
+        for x in range(w):
+            acc = np.float32(0.0)
+            for k in range(n):
+                acc += weights[k] * (luminance[k, y, x] - luminance[k + 1, y, x])
+            p[y, x] = acc
+
+
+class Photoreceptor(Layer):
+    """R1 photoreceptor: persistent luminance change (thesis eq. 3.1–3.3).
+
+    ``L'(t) = L(t) − L(t−1)`` (0 at t = 0), and
+    ``P(t) = Σ_{k=0}^{n_p−1} p_k · L'(t−k) / Σ_k p_k`` with ``p_k = exp(−α·k·Δt)``.
+    The output is signed.  The input window holds ``n_p + 1`` frames of L.
+    """
+
+    name = "photoreceptor"
+    inputs = {"luminance": Port("frame", "luminance L on the 0..255 scale",
+                                window=lambda params, ctx: params.n_p + 1)}
+    outputs = {"p": Port("frame", "signed persistent luminance change P")}
+    uses_frame_index = True
+
+    class Params(LayerParams):
+        alpha: float = param(0.04, unit="1/ms", ge=0, doc="decay rate α of the persistence weights")
+        n_p: int = param(3, unit="frames", ge=1, le=64, choice=True,
+                         doc="T = n_p frame intervals; samples t … t−n_p+1 (n_p = 1: plain change)")
+
+    @staticmethod
+    def constants(params, context):
+        k = np.arange(params.n_p, dtype=np.float64)
+        weights = np.exp(-params.alpha * k * context.dt_ms)
+        return ((weights / weights.sum()).astype(np.float32),)
+
+    kernel = photoreceptor_kernel

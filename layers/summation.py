@@ -1,0 +1,43 @@
+"""D3 summation S cells (thesis eq. 3.16 and 6.21)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from loomgraph import Layer, LayerParams, Port, param
+
+
+@njit(cache=True, nogil=True)
+def summation_kernel(e, li, s, w_i, rectify):
+    h, w = e.shape
+    for y in range(h):
+        for x in range(w):
+            v = e[y, x] - w_i * li[y, x]
+            if rectify and v < 0:
+                v = np.float32(0.0)
+            s[y, x] = v
+
+
+class Summation(Layer):
+    """D3 summation S cells (thesis eq. 3.16 and 6.21).
+
+    TPM (3.16): ``S = [D_E − LI]+`` (``w_i = 1``, ``rectify = true``).
+    Rind & Bramwell, Yue & Rind and chapter 6 (6.21): ``S = E − W_I · LI``
+    (``w_i = 0.3``, ``rectify = false``).
+    """
+
+    name = "summation"
+    inputs = {"e": Port("frame", "excitation"), "li": Port("frame", "lateral inhibition")}
+    outputs = {"s": Port("frame", "summation S")}
+
+    class Params(LayerParams):
+        w_i: float = param(1.0, ge=0, choice=True,
+                           doc="inhibition weight W_I (1 in TPM; 0.3 in Table 6.1)")
+        rectify: bool = param(True, doc="half-wave rectify S (TPM) or keep it signed (6.21)")
+
+    @staticmethod
+    def constants(params, context):
+        return (np.float32(params.w_i), bool(params.rectify))
+
+    kernel = summation_kernel

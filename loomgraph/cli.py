@@ -1,0 +1,176 @@
+"""The ``loomgraph`` command line.
+
+Every user error (a :class:`~loomgraph.errors.LoomgraphError`) is printed as
+one line on stderr and exits with status 2, without a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from .errors import LoomgraphError, ParameterError
+
+REPO_GRAPHS = Path(__file__).resolve().parents[1] / "graphs"
+
+
+def graph_path(text: str) -> Path:
+    """A graph file path; a bare name like ``tpm`` means ``graphs/tpm.yaml``."""
+    path = Path(text)
+    if path.exists() or path.suffix in (".yaml", ".yml"):
+        return path
+    candidate = REPO_GRAPHS / f"{text}.yaml"
+    return candidate if candidate.exists() else path
+
+
+def parse_size(text: str | None) -> tuple[int, int] | None:
+    if text is None:
+        return None
+    try:
+        h, w = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise ParameterError(f"--size {text!r}: write it as HxW, e.g. 96x128") from None
+    if h < 1 or w < 1:
+        raise ParameterError(f"--size {text!r}: both sides must be at least 1")
+    return h, w
+
+
+def parse_sets(items: list[str]) -> dict[str, str]:
+    out = {}
+    for item in items or []:
+        key, eq, value = item.partition("=")
+        if not eq or not key:
+            raise ParameterError(f"--set {item!r}: write it as NODE.PARAM=VALUE")
+        out[key.strip()] = value.strip()
+    return out
+
+
+def parse_stimulus(spec: str) -> tuple[str, dict[str, str]]:
+    """``stimulus:NAME[:k=v,k=v]`` → (``stimulus:NAME``, overrides)."""
+    prefix, name, rest = spec.split(":", 2) if spec.count(":") >= 2 else (*spec.split(":", 1), "")
+    overrides = parse_sets([p for p in rest.split(",") if p]) if rest else {}
+    return f"{prefix}:{name}", overrides
+
+
+def open_input(spec: str, size, fps):
+    from .media import open_source
+    overrides = None
+    if spec.startswith("stimulus:"):
+        spec, overrides = parse_stimulus(spec)
+    return open_source(spec, stimulus_size=size, stimulus_fps=fps or 30.0,
+                       stimulus_overrides=overrides)
+
+
+def cmd_run(args) -> int:
+    from . import load
+    from .output import write_result
+    graph = load(graph_path(args.graph), overrides=parse_sets(args.set))
+    size = parse_size(args.size) or graph.size
+    source = open_input(args.input, size, args.fps or graph.fps)
+    result = graph.run(source, fps=args.fps, size=size, probes=args.probe, mode=args.mode,
+                       progress=not args.quiet and sys.stderr.isatty())
+    files = write_result(result, args.out, plot=not args.no_plot)
+    rate = result.frames / result.elapsed_s if result.elapsed_s else float("nan")
+    alarm = "none" if result.alarm_frame is None else f"frame {result.alarm_frame}"
+    print(f"{graph.name} on {result.source}: {result.frames} frames at {result.fps:g} fps, "
+          f"alarm: {alarm} ({rate:.0f} frames/s incl. decoding)")
+    for kind, path in files.items():
+        print(f"  {kind}: {path}")
+    return 0
+
+
+def cmd_demo(args) -> int:
+    from . import load
+    from .output import write_result
+    graph = load(REPO_GRAPHS / "tpm.yaml")
+    source = open_input("stimulus:looming", graph.size, graph.fps)
+    result = graph.run(source, fps=graph.fps)
+    files = write_result(result, args.out)
+    alarm = "none" if result.alarm_frame is None else f"frame {result.alarm_frame}"
+    print(f"TPM on a synthetic looming disk ({result.frames} frames, {graph.size[0]}x"
+          f"{graph.size[1]} at {graph.fps:g} fps): alarm at {alarm}")
+    print(f"  plot: {files['plot']}\n  result: {files['json']}")
+    return 0
+
+
+def cmd_validate(args) -> int:
+    from . import load
+    for text in args.graph:
+        g = load(graph_path(text))
+        print(f"ok: {g.file}: graph {g.name!r}, {len(g.nodes)} nodes, "
+              f"{sum(1 for e in g.edges if e.delay)} delay edges, outputs {', '.join(g.outputs)}")
+    return 0
+
+
+def cmd_schedule(args) -> int:
+    from . import load
+    from .scheduler import describe_schedule
+    g = load(graph_path(args.graph), overrides=parse_sets(args.set))
+    print(describe_schedule(g, g.context(fps=args.fps, size=parse_size(args.size))))
+    return 0
+
+
+def cmd_layers(args) -> int:
+    from .layerdoc import describe_layer, list_layers
+    print(describe_layer(args.name) if args.name else list_layers())
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="loomgraph", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    r = sub.add_parser("run", help="run a graph on a video, image folder, array or stimulus")
+    r.add_argument("graph", help="graph file (or a name in graphs/, e.g. tpm)")
+    r.add_argument("input", help="video, image folder, .npy/.npz, or stimulus:NAME[:k=v,...]")
+    r.add_argument("--fps", type=float, help="frame rate (default: the video's, else the graph's)")
+    r.add_argument("--size", help="processing size HxW (default: the graph's)")
+    r.add_argument("--out", default="out", help="output folder (default: out)")
+    r.add_argument("--probe", action="append", default=[], metavar="NODE.PORT",
+                   help="record a port every frame into probes.npz (repeatable)")
+    r.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                   help="override a parameter (repeatable)")
+    r.add_argument("--mode", choices=["compiled", "interpreted", "python"], default="compiled",
+                   help="executor: one compiled loop (default), or node by node for debugging")
+    r.add_argument("--no-plot", action="store_true", help="do not write nmp.png")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=cmd_run)
+
+    d = sub.add_parser("demo", help="run TPM on a built-in looming stimulus and plot it")
+    d.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
+    d.set_defaults(func=cmd_demo)
+
+    v = sub.add_parser("validate", help="check graph files")
+    v.add_argument("graph", nargs="+")
+    v.set_defaults(func=cmd_validate)
+
+    s = sub.add_parser("schedule", help="print the resolved order, delays and ring buffers")
+    s.add_argument("graph")
+    s.add_argument("--fps", type=float)
+    s.add_argument("--size")
+    s.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE")
+    s.set_defaults(func=cmd_schedule)
+
+    lay = sub.add_parser("layers", help="list the registered layer types, or describe one")
+    lay.add_argument("name", nargs="?")
+    lay.set_defaults(func=cmd_layers)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except LoomgraphError as exc:
+        print(f"loomgraph: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("loomgraph: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

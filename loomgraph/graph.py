@@ -1,0 +1,334 @@
+"""Loading a graph file: schema, layer lookup, parameters, edges and port checks.
+
+The result is a :class:`Graph`: resolved nodes and edges, an execution order
+from :mod:`loomgraph.scheduler`, and ``run()`` from :mod:`loomgraph.runtime`.
+No model-specific code lives here: a model is entirely its graph file.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+from pydantic import ValidationError
+
+from . import schema
+from .errors import GraphFileError, ParameterError, PortError, RegistryError, did_you_mean
+from .layer import Context, Layer, LayerParams
+from .ports import Port
+from .registry import Registry, default_registry
+from .yamlfile import Document, Loc, parse_yaml, read_yaml
+
+INPUT_PORT = "value"  # the single port of a graph input
+
+
+@dataclass(frozen=True)
+class PortRef:
+    """One port in the graph: ``owner`` is a node name or a graph-input name."""
+
+    owner: str
+    port: str
+
+    def __str__(self) -> str:
+        return self.owner if self.port == INPUT_PORT else f"{self.owner}.{self.port}"
+
+
+@dataclass(frozen=True)
+class Edge:
+    src: PortRef
+    dst: PortRef
+    delay: int
+    loc: Loc
+
+
+@dataclass
+class Node:
+    name: str
+    layer: type[Layer]
+    params: LayerParams
+    raw_params: dict[str, Any]
+    loc: Loc
+    inputs: dict[str, Edge] = field(default_factory=dict)
+
+
+@dataclass
+class Graph:
+    """A loaded, validated graph.  Create with :func:`load` or :func:`loads`."""
+
+    name: str
+    description: str
+    fps: float
+    size: tuple[int, int]
+    inputs: dict[str, Port]
+    nodes: dict[str, Node]
+    edges: list[Edge]
+    outputs: dict[str, PortRef]
+    probes: list[str]
+    document: Document
+    spec: schema.GraphSpec
+    graph_params: dict[str, Any]
+    registry: Registry
+    order: list[str] = field(default_factory=list)
+
+    @property
+    def file(self) -> str:
+        return self.document.file
+
+    def port(self, ref: PortRef) -> Port:
+        """The declaration of the port ``ref`` refers to."""
+        if ref.owner in self.inputs:
+            return self.inputs[ref.owner]
+        return self.nodes[ref.owner].layer.outputs[ref.port]
+
+    def context(self, fps: float | None = None, size: tuple[int, int] | None = None) -> Context:
+        h, w = size or self.size
+        return Context(fps=float(fps or self.fps), height=int(h), width=int(w))
+
+    def with_params(self, overrides: Mapping[str, Any]) -> "Graph":
+        """A copy with parameters changed: ``{"node.param": v}`` or ``{"graph_param": v}``."""
+        return _apply_overrides(self, overrides)
+
+    def resolve_probe(self, name: str) -> tuple[PortRef, int]:
+        """``node.port`` (an output or an input port) or a graph input → (source, delay)."""
+        if name in self.inputs:
+            return PortRef(name, INPUT_PORT), 0
+        node_name, _, port = name.partition(".")
+        if node_name not in self.nodes:
+            raise ParameterError(f"probe {name!r}: no node {node_name!r}"
+                                 f"{did_you_mean(node_name, list(self.nodes) + list(self.inputs))}")
+        node = self.nodes[node_name]
+        if port in node.layer.outputs:
+            return PortRef(node_name, port), 0
+        if port in node.inputs:
+            edge = node.inputs[port]
+            return edge.src, edge.delay
+        ports = list(node.layer.outputs) + list(node.inputs)
+        raise ParameterError(f"probe {name!r}: node {node_name!r} ({node.layer.name}) has no port "
+                             f"{port!r}{did_you_mean(port, ports)}")
+
+    def run(self, frames, fps: float | None = None, **kwargs):
+        """Run on frames; see :func:`loomgraph.runtime.run` for the options."""
+        from .runtime import run
+        return run(self, frames, fps=fps, **kwargs)
+
+
+# --------------------------------------------------------------------------- loading
+
+def load(path: str | Path, *, registry: Registry | None = None,
+         overrides: Mapping[str, Any] | None = None) -> Graph:
+    """Load and validate a graph file."""
+    graph = _build(read_yaml(path), registry or default_registry())
+    return _apply_overrides(graph, overrides) if overrides else graph
+
+
+def loads(text: str, *, file: str = "<string>", registry: Registry | None = None) -> Graph:
+    """Load a graph from YAML text."""
+    return _build(parse_yaml(text, file), registry or default_registry())
+
+
+def _schema_choices(loc: Loc) -> list[str]:
+    """The keys allowed at ``loc`` in a graph file, for "did you mean"."""
+    models = {(): schema.GraphSpec, ("nodes", "*"): schema.NodeSpec,
+              ("nodes", "*", "inputs", "*"): schema.EdgeSpec}
+    pattern = tuple("*" if i % 2 else part for i, part in enumerate(loc))
+    model = models.get(pattern)
+    if model is None:
+        return []
+    return [f.alias or name for name, f in model.model_fields.items()]
+
+
+def _first_error(doc: Document, exc: ValidationError, prefix: Loc = (),
+                 choices: Iterable[str] | None = None, what: str = "key") -> GraphFileError:
+    """Turn the first pydantic error into one GraphFileError with line and key path."""
+    err = exc.errors()[0]
+    # drop the names pydantic inserts for union members, e.g. ('inputs', 'x', 'str')
+    loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and (p in ("str", "EdgeSpec")
+                                                                      or "[" in p)))
+    full = prefix + loc
+    kind = err["type"]
+    if kind == "extra_forbidden":
+        name = str(loc[-1]) if loc else "?"
+        options = list(choices) if choices is not None else _schema_choices(full[:-1])
+        return doc.error(f"unknown {what} {name!r}{did_you_mean(name, options)}", full)
+    if kind == "missing":
+        return doc.error(f"missing required {what}", full)
+    got = err.get("input")
+    message = err["msg"]
+    if not isinstance(got, (dict, list)):
+        message += f" (got {got!r})"
+    return doc.error(message, full)
+
+
+def _check_version(doc: Document) -> None:
+    if not isinstance(doc.data, dict):
+        raise doc.error("a graph file must be a mapping with keys loomgraph, name, inputs, nodes")
+    version = doc.data.get("loomgraph")
+    if version is None:
+        raise doc.error(f"missing the format version: add `loomgraph: {schema.FORMAT_VERSION}` "
+                        "at the top")
+    if str(version).isdigit() and int(version) > schema.FORMAT_VERSION:
+        raise doc.error(f"this graph needs format version {version}; this loomgraph reads "
+                        f"version {schema.FORMAT_VERSION}: upgrade loomgraph", ("loomgraph",))
+
+
+def _build(doc: Document, registry: Registry) -> Graph:
+    _check_version(doc)
+    try:
+        spec = schema.GraphSpec.model_validate(doc.data)
+    except ValidationError as exc:
+        raise _first_error(doc, exc) from None
+
+    graph_params = {"fps": spec.fps, "height": spec.size[0], "width": spec.size[1], **spec.params}
+    for reserved in ("fps", "height", "width"):
+        if reserved in spec.params:
+            raise doc.error(f"{reserved!r} is set by the graph's fps/size keys; rename this "
+                            "parameter", ("params", reserved))
+
+    inputs = {name: Port(kind) for name, kind in spec.inputs.items()}
+    nodes: dict[str, Node] = {}
+    for name, nspec in spec.nodes.items():
+        loc = ("nodes", name)
+        if not name.replace("_", "").isalnum():
+            raise doc.error("node names use letters, digits and '_' only", loc)
+        if name in inputs:
+            raise doc.error(f"node {name!r} has the name of a graph input; rename one", loc)
+        try:
+            layer = registry.get(nspec.layer)
+        except RegistryError as exc:
+            raise doc.error(str(exc), loc + ("layer",)) from None
+        raw = {k: _substitute(doc, v, graph_params, loc + ("params", k)) for k, v in nspec.params.items()}
+        params = _validate_params(doc, layer, raw, loc + ("params",))
+        nodes[name] = Node(name, layer, params, raw, loc)
+
+    graph = Graph(name=spec.name, description=spec.description, fps=spec.fps, size=spec.size,
+                  inputs=inputs, nodes=nodes, edges=[], outputs={}, probes=list(spec.probes),
+                  document=doc, spec=spec, graph_params=graph_params, registry=registry)
+    _resolve_edges(graph)
+    _resolve_outputs(graph)
+    from .shapes import check_shapes
+    from .scheduler import execution_order
+    check_shapes(graph)
+    graph.order = execution_order(graph)
+    for probe in graph.probes:
+        try:
+            graph.resolve_probe(probe)
+        except ParameterError as exc:
+            raise doc.error(str(exc), ("probes",)) from None
+    return graph
+
+
+def _substitute(doc: Document, value: Any, graph_params: Mapping[str, Any], loc: Loc) -> Any:
+    """Replace a ``$name`` string by the graph parameter ``name`` (recursively in lists)."""
+    if isinstance(value, list):
+        return [_substitute(doc, v, graph_params, loc + (i,)) for i, v in enumerate(value)]
+    if isinstance(value, str) and value.startswith("$"):
+        ref = value[1:]
+        if ref not in graph_params:
+            raise doc.error(f"{value!r} refers to no graph parameter{did_you_mean(ref, graph_params)}; "
+                            "define it under `params:`", loc)
+        return graph_params[ref]
+    return value
+
+
+def _validate_params(doc: Document, layer: type[Layer], raw: dict[str, Any], loc: Loc) -> LayerParams:
+    try:
+        return layer.Params.model_validate(raw)
+    except ValidationError as exc:
+        raise _first_error(doc, exc, loc, choices=list(layer.Params.model_fields),
+                           what=f"parameter of layer {layer.name!r}") from None
+
+
+def _parse_ref(graph: Graph, text: str, loc: Loc) -> PortRef:
+    doc = graph.document
+    if text in graph.inputs:
+        return PortRef(text, INPUT_PORT)
+    owner, dot, port = text.partition(".")
+    if owner not in graph.nodes:
+        known = list(graph.nodes) + list(graph.inputs)
+        raise doc.error(f"{text!r}: no node or graph input named {owner!r}{did_you_mean(owner, known)}", loc)
+    outputs = graph.nodes[owner].layer.outputs
+    if not dot:
+        if len(outputs) == 1:
+            return PortRef(owner, next(iter(outputs)))
+        raise doc.error(f"{text!r}: node {owner!r} has several outputs; write "
+                        f"'{owner}.PORT' with PORT one of {sorted(outputs)}", loc)
+    if port not in outputs:
+        raise doc.error(f"{text!r}: node {owner!r} ({graph.nodes[owner].layer.name}) has no output "
+                        f"{port!r}{did_you_mean(port, outputs)}", loc)
+    return PortRef(owner, port)
+
+
+def _resolve_edges(graph: Graph) -> None:
+    doc = graph.document
+    for name, node in graph.nodes.items():
+        nspec = graph.spec.nodes[name]
+        declared = node.layer.inputs
+        for port_name, edge_spec in nspec.inputs.items():
+            loc = ("nodes", name, "inputs", port_name)
+            if port_name not in declared:
+                raise doc.error(f"layer {node.layer.name!r} has no input {port_name!r}"
+                                f"{did_you_mean(port_name, declared)}", loc)
+            if isinstance(edge_spec, str):
+                src_text, delay = edge_spec, 0
+            else:
+                src_text, delay = edge_spec.from_, edge_spec.delay
+            src = _parse_ref(graph, src_text, loc + (() if isinstance(edge_spec, str) else ("from",)))
+            edge = Edge(src=src, dst=PortRef(name, port_name), delay=delay, loc=loc)
+            _check_kinds(graph, edge)
+            node.inputs[port_name] = edge
+            graph.edges.append(edge)
+        for port_name, port in declared.items():
+            if port_name not in node.inputs and not port.optional:
+                raise doc.error(f"input {port_name!r} of layer {node.layer.name!r} is not connected; "
+                                f"add `{port_name}: NODE.PORT` under inputs", ("nodes", name, "inputs"))
+
+
+def _check_kinds(graph: Graph, edge: Edge) -> None:
+    src_port = graph.port(edge.src)
+    dst_port = graph.nodes[edge.dst.owner].layer.inputs[edge.dst.port]
+    if src_port.kind != dst_port.kind:
+        raise graph.document.error(
+            f"port kinds differ: {edge.src} is {src_port.describe()} but {edge.dst} expects "
+            f"{dst_port.describe()}; connect a port of kind {dst_port.kind!r}", edge.loc, PortError)
+
+
+def _resolve_outputs(graph: Graph) -> None:
+    for out_name, text in graph.spec.outputs.items():
+        graph.outputs[out_name] = _parse_ref(graph, text, ("outputs", out_name))
+
+
+def _apply_overrides(graph: Graph, overrides: Mapping[str, Any] | None) -> Graph:
+    """Rebuild the graph from its document with parameters changed."""
+    if not overrides:
+        return graph
+    data = copy.deepcopy(graph.document.data)
+    for key, value in overrides.items():
+        node_name, dot, param_name = key.partition(".")
+        if not dot:
+            if key not in data.get("params", {}) and key != "fps":
+                known = ["fps"] + list(data.get("params", {}))
+                raise ParameterError(f"--set {key}=…: the graph has no parameter {key!r}"
+                                     f"{did_you_mean(key, known)}; use NODE.PARAM for a node's")
+            if key == "fps":
+                data["fps"] = value
+            else:
+                data["params"][key] = value
+            continue
+        if node_name not in data["nodes"]:
+            raise ParameterError(f"--set {key}=…: no node {node_name!r}"
+                                 f"{did_you_mean(node_name, data['nodes'])}")
+        layer = graph.nodes[node_name].layer
+        if param_name not in layer.Params.model_fields:
+            raise ParameterError(f"--set {key}=…: layer {layer.name!r} has no parameter "
+                                 f"{param_name!r}{did_you_mean(param_name, layer.Params.model_fields)}")
+        node = data["nodes"][node_name]
+        if node.get("params") is None:
+            node["params"] = {}
+        node["params"][param_name] = value
+    doc = Document(data=data, file=graph.document.file, lines=graph.document.lines)
+    try:
+        return _build(doc, graph.registry)
+    except GraphFileError as exc:
+        raise ParameterError(f"--set: {exc.bare_message}" + (f" ({exc.key})" if exc.key else "")) from None

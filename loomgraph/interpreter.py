@@ -1,0 +1,59 @@
+"""The step-by-step executor: a Python loop over frames and nodes.
+
+It is the debugging path.  Each kernel is called from Python, so a breakpoint
+or a print between nodes works, and with ``jit=False`` the kernels' pure
+Python source (``kernel.py_func``) runs instead of the compiled code.  It moves
+exactly the data the compiled executor moves (see :mod:`loomgraph.plan`), so
+the two give the same numbers; a test checks this on every graph.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .plan import Arg, Plan
+
+
+def _view(arg: Arg, heads: np.ndarray):
+    buf = arg.buffer
+    h = heads[buf.index] + arg.delay
+    if arg.window is None:
+        return buf.data[h]
+    return buf.data[h:h + arg.window]
+
+
+def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True) -> dict[str, np.ndarray]:
+    """Run ``len(chunks[0])`` frames; returns the recorded values of this chunk."""
+    n = len(chunks[0]) if chunks else 0
+    heads = plan.heads
+    records = {name: np.empty((n,) + buf.shape, dtype=buf.data.dtype)
+               for name, (buf, _) in plan.records.items()}
+    kernels = [c.kernel if (jit or not hasattr(c.kernel, "py_func")) else c.kernel.py_func
+               for c in plan.calls]
+    for i in range(n):
+        t = t0 + i
+        for buf in plan.buffers:
+            if buf.mirrored:
+                heads[buf.index] = (heads[buf.index] - 1) % buf.depth
+        for buf, chunk in zip(plan.inputs, chunks):
+            h = heads[buf.index]
+            buf.data[h] = chunk[i]
+            if buf.mirrored:
+                buf.data[h + buf.depth] = buf.data[h]
+        for call, kernel in zip(plan.calls, kernels):
+            args = []
+            for arg in call.args:
+                if arg.kind == "buf":
+                    args.append(_view(arg, heads))
+                elif arg.kind == "t":
+                    args.append(t)
+                else:
+                    args.append(arg.value)
+            kernel(*args)
+            for buf in call.outputs:
+                if buf.mirrored:
+                    h = heads[buf.index]
+                    buf.data[h + buf.depth] = buf.data[h]
+        for name, (buf, delay) in plan.records.items():
+            records[name][i] = buf.data[heads[buf.index] + delay]
+    return records

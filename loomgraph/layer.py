@@ -1,0 +1,130 @@
+"""The layer interface that every neuron type implements.
+
+A layer type is a small class that *declares* things; the scheduler and the
+executors do the work.  It declares
+
+* ``name`` — the registry name used in graph files (``layer: photoreceptor``);
+* ``inputs`` and ``outputs`` — :class:`~loomgraph.ports.Port` declarations, in
+  kernel-argument order;
+* ``Params`` — a pydantic model of its parameters with bounds and units
+  (use :func:`param`); unknown keys are rejected;
+* ``state`` — names of arrays the kernel keeps across frames (an alarm's
+  latch, a spike counter), created by :meth:`Layer.initial_state`.  Old frames
+  are never state: ask for them with an input ``window`` or a delay edge;
+* ``constants(params, context)`` — the derived numbers the kernel needs
+  (weights computed from ``fps``, a 3×3 kernel matrix …);
+* ``kernel`` — a Numba ``@njit`` function.  It is called once per frame as::
+
+      kernel(*inputs, *outputs, *state, [t,] *constants)
+
+  where each input is the current value (or, with a window, an array of the
+  last ``window`` values, newest first), each output is an array to be
+  overwritten completely, ``t`` is the frame index (only when
+  ``uses_frame_index = True``) and ``constants`` is the tuple returned by
+  :meth:`Layer.constants`.  A kernel returns nothing.
+
+A kernel may also be a plain Python function (for example one that calls
+OpenCV); such a graph runs on the step-by-step executor.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from .ports import Port
+
+
+class LayerParams(BaseModel):
+    """Base of every layer's parameter model: strict keys, validated on assignment."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=True)
+
+
+def param(default: Any, *, unit: str = "", doc: str = "", choice: bool = False, **bounds: Any):
+    """Declare a layer parameter.
+
+    ``unit`` is shown by ``loomgraph layers``; ``choice=True`` marks a value that
+    MODELS.md records as a [choice] where the thesis is ambiguous; ``bounds``
+    are pydantic constraints (``gt``, ``ge``, ``lt``, ``le``).
+    """
+    extra = {"unit": unit, "choice": choice}
+    return Field(default, description=doc, json_schema_extra=extra, **bounds)
+
+
+@dataclass(frozen=True)
+class Context:
+    """What a layer may know of the run it is bound to."""
+
+    fps: float
+    height: int
+    width: int
+
+    @property
+    def dt_ms(self) -> float:
+        """The frame interval Δt in milliseconds."""
+        return 1000.0 / self.fps
+
+    @property
+    def n_cell(self) -> int:
+        """Number of cells (pixels) in a frame, H · W."""
+        return self.height * self.width
+
+    def frames_for(self, ms: float) -> int:
+        """The number of frames a window of ``ms`` milliseconds covers: round(T / Δt)."""
+        return int(round(ms / self.dt_ms))
+
+
+class Layer:
+    """Base class of layer types.  Subclasses only declare; see the module docs."""
+
+    name: ClassVar[str] = ""
+    inputs: ClassVar[dict[str, Port]] = {}
+    outputs: ClassVar[dict[str, Port]] = {}
+    Params: ClassVar[type[LayerParams]] = LayerParams
+    state: ClassVar[tuple[str, ...]] = ()
+    uses_frame_index: ClassVar[bool] = False
+    kernel: ClassVar[Any] = None
+
+    @staticmethod
+    def constants(params: LayerParams, context: Context) -> tuple:
+        """Derived kernel constants, passed after the ports and state."""
+        return ()
+
+    @classmethod
+    def initial_state(cls, params: LayerParams, context: Context) -> dict[str, np.ndarray]:
+        """Initial arrays for each name in ``state`` (zeros unless overridden)."""
+        if cls.state:
+            raise NotImplementedError(f"layer {cls.name!r} declares state but no initial_state()")
+        return {}
+
+    @classmethod
+    def window_of(cls, port: str, params: LayerParams, context: Context) -> int | None:
+        """The resolved window length of input ``port`` (None: current value only)."""
+        w = cls.inputs[port].window
+        if w is None:
+            return None
+        if isinstance(w, int):
+            return w
+        if isinstance(w, str):
+            return int(getattr(params, w))
+        return int(w(params, context))
+
+    @classmethod
+    def thresholds(cls, params: LayerParams) -> dict[str, float]:
+        """Thresholds applied to input ports, for plots: ``{input_port: value}``."""
+        return {}
+
+    @classmethod
+    def is_jitted(cls) -> bool:
+        """True if the kernel is a Numba dispatcher (callable from compiled code)."""
+        return hasattr(cls.kernel, "py_func")
+
+    @classmethod
+    def summary(cls) -> str:
+        """The first line of the docstring."""
+        doc = (cls.__doc__ or "").strip()
+        return doc.splitlines()[0] if doc else ""

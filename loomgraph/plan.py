@@ -1,0 +1,169 @@
+"""Binding a graph to a run: arrays for every port, state and constants.
+
+Ring buffers
+------------
+A port of depth D > 1 is stored as a *mirrored* ring of ``2·D`` slots.  Each
+frame the head moves back by one (``h = (h − 1) mod D``); the new value is
+written at slot ``h`` and copied to ``h + D``.  Then ``buf[h + d]`` is the
+value ``d`` frames ago and ``buf[h + d : h + d + w]`` is a contiguous view of
+the last ``w`` values, newest first, for any ``d + w ≤ D`` — no copies of
+windows are ever made.  A port of depth 1 is one slot, written in place.
+All slots start at zero, so a delayed value before the clip starts is 0.
+
+Both executors (:mod:`loomgraph.interpreter` and :mod:`loomgraph.compiler`)
+run the same :class:`Plan`, so they move exactly the same data.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import LoomgraphError
+from .graph import INPUT_PORT, Graph, PortRef
+from .layer import Context
+from .scheduler import buffer_depths
+from .shapes import bind_shape
+
+DEFAULT_MEMORY_LIMIT = 4 * 2**30  # bytes of ring buffers and state; LOOMGRAPH_MEMORY_LIMIT overrides
+
+
+class ResourceError(LoomgraphError):
+    """The buffers a graph needs exceed the configured memory limit."""
+
+
+@dataclass
+class PortBuffer:
+    ref: PortRef
+    index: int          # position in Plan.buffers (and in the heads array)
+    depth: int
+    data: np.ndarray    # (2·depth or 1, *shape)
+    shape: tuple[int, ...]
+
+    @property
+    def mirrored(self) -> bool:
+        return self.depth > 1
+
+
+@dataclass
+class Arg:
+    """One kernel argument: ('buf', buffer, delay, window) | ('array', a) | ('t',) | ('const', v)."""
+
+    kind: str
+    buffer: PortBuffer | None = None
+    delay: int = 0
+    window: int | None = None
+    value: object = None
+
+
+@dataclass
+class Call:
+    node: str
+    kernel: object
+    args: list[Arg]
+    outputs: list[PortBuffer]
+
+
+@dataclass
+class Plan:
+    graph: Graph
+    context: Context
+    buffers: list[PortBuffer]
+    by_ref: dict[PortRef, PortBuffer]
+    calls: list[Call]
+    inputs: list[PortBuffer]
+    records: dict[str, tuple[PortBuffer, int]] = field(default_factory=dict)  # name -> (buffer, delay)
+    heads: np.ndarray = None  # int64 per buffer
+
+    def reset(self) -> None:
+        for buf in self.buffers:
+            buf.data[...] = 0
+        self.heads[:] = 0
+
+
+def memory_limit() -> int:
+    value = os.environ.get("LOOMGRAPH_MEMORY_LIMIT")
+    return int(float(value)) if value else DEFAULT_MEMORY_LIMIT
+
+
+def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]) -> Plan:
+    """Allocate buffers, state and constants.  ``records`` maps a name to what to record:
+    an output name of the graph or a probe ``node.port``."""
+    depths = buffer_depths(graph, context)
+    buffers: list[PortBuffer] = []
+    by_ref: dict[PortRef, PortBuffer] = {}
+    total = 0
+    planned = []
+    for ref, bp in depths.items():
+        shape = bind_shape(graph, ref, context.height, context.width)
+        slots = 2 * bp.depth if bp.depth > 1 else 1
+        nbytes = slots * int(np.prod(shape)) * graph.port(ref).dtype.itemsize
+        total += nbytes
+        planned.append((ref, bp.depth, shape, slots))
+    limit = memory_limit()
+    if total > limit:
+        raise ResourceError(
+            f"{graph.file}: the ring buffers need {total / 2**20:.1f} MiB at "
+            f"{context.height}x{context.width}, over the limit of {limit / 2**20:.1f} MiB; use a "
+            "smaller --size, shorter delays/windows, or raise LOOMGRAPH_MEMORY_LIMIT (bytes)")
+    for ref, depth, shape, slots in planned:
+        data = np.zeros((slots,) + shape, dtype=graph.port(ref).dtype)
+        buf = PortBuffer(ref=ref, index=len(buffers), depth=depth, data=data, shape=shape)
+        buffers.append(buf)
+        by_ref[ref] = buf
+
+    calls = []
+    for name in graph.order:
+        node = graph.nodes[name]
+        layer = node.layer
+        args: list[Arg] = []
+        for port_name, port in layer.inputs.items():
+            window = layer.window_of(port_name, node.params, context)
+            edge = node.inputs.get(port_name)
+            if edge is None:
+                shape = bind_shape_input(port, context)
+                zeros = np.zeros(((window,) if window else ()) + shape, dtype=port.dtype)
+                args.append(Arg("array", value=zeros))
+            else:
+                args.append(Arg("buf", buffer=by_ref[edge.src], delay=edge.delay, window=window))
+        outputs = []
+        for port_name in layer.outputs:
+            buf = by_ref[PortRef(name, port_name)]
+            args.append(Arg("buf", buffer=buf))
+            outputs.append(buf)
+        state = layer.initial_state(node.params, context)
+        for state_name in layer.state:
+            if state_name not in state:
+                raise LoomgraphError(f"layer {layer.name!r}: initial_state() gave no array {state_name!r}")
+            args.append(Arg("array", value=np.ascontiguousarray(state[state_name])))
+        if layer.uses_frame_index:
+            args.append(Arg("t"))
+        for value in layer.constants(node.params, context):
+            args.append(Arg("const", value=value))
+        calls.append(Call(node=name, kernel=layer.kernel, args=args, outputs=outputs))
+
+    plan = Plan(graph=graph, context=context, buffers=buffers, by_ref=by_ref, calls=calls,
+                inputs=[by_ref[PortRef(n, INPUT_PORT)] for n in graph.inputs])
+    plan.heads = np.zeros(len(buffers), dtype=np.int64)
+    for name, what in records.items():
+        if isinstance(what, PortRef):
+            plan.records[name] = (by_ref[what], 0)
+        else:
+            ref, delay = graph.resolve_probe(what)
+            plan.records[name] = (by_ref[ref], delay)
+    _ensure_record_depth(plan)
+    return plan
+
+
+def bind_shape_input(port, context: Context) -> tuple[int, ...]:
+    return tuple(context.height if d == "H" else context.width if d == "W" else d
+                 for d in port.symbolic_shape)
+
+
+def _ensure_record_depth(plan: Plan) -> None:
+    for name, (buf, delay) in plan.records.items():
+        if delay >= max(buf.depth, 1):
+            raise LoomgraphError(f"probe {name!r} reads {buf.ref} {delay} frames back, deeper than "
+                                 "its buffer; probe the source port instead")

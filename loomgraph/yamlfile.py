@@ -1,0 +1,113 @@
+"""Reading YAML with the line of every key, and no implicit typing.
+
+Every scalar is read as the string written in the file; the pydantic schema
+then gives it its type.  So ``off`` stays the string "off" unless the field is
+a bool, and ``1e3`` becomes 1000.0 where a float is expected — YAML's own
+guesses never leak through.  ``null`` and ``~`` are read as None.
+
+The loader records the line of each key so that schema errors, which come
+with a key path, can name the line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import GraphFileError
+
+Loc = tuple[Any, ...]
+
+
+@dataclass
+class Document:
+    """A parsed YAML file: plain Python data plus the line of every key path."""
+
+    data: Any
+    file: str
+    lines: dict[Loc, int] = field(default_factory=dict)
+
+    def line_of(self, loc: Loc) -> int | None:
+        """The line of the longest prefix of ``loc`` that the file contains."""
+        loc = tuple(loc)
+        while loc:
+            if loc in self.lines:
+                return self.lines[loc]
+            loc = loc[:-1]
+        return self.lines.get((), None)
+
+    def error(self, message: str, loc: Loc = (), cls: type[GraphFileError] = GraphFileError) -> GraphFileError:
+        """A GraphFileError naming this file, the line of ``loc`` and the key path."""
+        return cls(message, file=self.file, line=self.line_of(loc), key=format_loc(loc) or None)
+
+
+def format_loc(loc: Loc) -> str:
+    """('nodes', 'denoise_on', 'params', 't_c') → 'nodes.denoise_on.params.t_c'."""
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out
+
+
+def _convert(node: yaml.Node, loc: Loc, lines: dict[Loc, int], file: str) -> Any:
+    lines.setdefault(loc, node.start_mark.line + 1)
+    if isinstance(node, yaml.MappingNode):
+        out: dict[str, Any] = {}
+        for key_node, value_node in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise GraphFileError("keys must be plain names", file=file,
+                                     line=key_node.start_mark.line + 1, key=format_loc(loc) or None)
+            key = key_node.value
+            if key == "<<":
+                raise GraphFileError("YAML merge keys ('<<') are not supported; write the keys out",
+                                     file=file, line=key_node.start_mark.line + 1)
+            if key in out:
+                raise GraphFileError(f"key {key!r} appears twice", file=file,
+                                     line=key_node.start_mark.line + 1, key=format_loc(loc + (key,)))
+            lines[loc + (key,)] = key_node.start_mark.line + 1
+            out[key] = _convert(value_node, loc + (key,), lines, file)
+        return out
+    if isinstance(node, yaml.SequenceNode):
+        return [_convert(item, loc + (i,), lines, file) for i, item in enumerate(node.value)]
+    value = node.value
+    if node.style is None and node.tag == "tag:yaml.org,2002:null":
+        return None
+    return value
+
+
+def parse_yaml(text: str, file: str = "<string>") -> Document:
+    """Parse YAML text into a :class:`Document`; syntax errors name the line."""
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark is not None else None
+        problem = exc.problem or exc.context or "invalid YAML"
+        raise GraphFileError(f"YAML syntax error: {problem}", file=file, line=line) from None
+    except yaml.YAMLError as exc:
+        raise GraphFileError(f"YAML error: {exc}", file=file) from None
+    lines: dict[Loc, int] = {}
+    data = None if root is None else _convert(root, (), lines, file)
+    return Document(data=data, file=file, lines=lines)
+
+
+def read_yaml(path: str | Path) -> Document:
+    """Read and parse a YAML file; a missing or unreadable file is a GraphFileError."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise GraphFileError("file not found; check the path", file=str(path)) from None
+    except IsADirectoryError:
+        raise GraphFileError("is a directory, not a YAML file", file=str(path)) from None
+    except PermissionError:
+        raise GraphFileError("permission denied; check the file's permissions", file=str(path)) from None
+    except UnicodeDecodeError as exc:
+        raise GraphFileError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", file=str(path)) from None
+    return parse_yaml(text, str(path))
