@@ -1,0 +1,102 @@
+"""A conformance check for layer types, for plugin authors and our own tests.
+
+Call it from a test::
+
+    from loomgraph.testing import check_layer
+
+    def test_my_layer_conforms():
+        check_layer(MyLayer)
+
+It checks the declarations (as the registry does), that the kernel takes the
+arguments of the calling convention, that it overwrites every output, that it
+is deterministic, and that the compiled kernel and its pure-Python source
+agree.  It raises AssertionError naming the first problem.
+"""
+
+from __future__ import annotations
+
+import inspect
+from typing import Any, Mapping
+
+import numpy as np
+
+from .layer import Context, Layer
+from .ports import Port
+from .registry import check_layer_class
+
+
+def _shape(port: Port, ctx: Context) -> tuple[int, ...]:
+    return tuple(ctx.height if d == "H" else ctx.width if d == "W" else d for d in port.symbolic_shape)
+
+
+def _random_value(port: Port, shape, rng) -> np.ndarray:
+    if port.kind == "flag":
+        return rng.random(shape) < 0.5
+    return (rng.random(shape) * 255).astype(port.dtype)
+
+
+def make_inputs(layer: type[Layer], params, ctx: Context, rng) -> list[np.ndarray]:
+    """Random input values for every input port (with its window)."""
+    values = []
+    for name, port in layer.inputs.items():
+        window = layer.window_of(name, params, ctx)
+        shape = ((window,) if window else ()) + _shape(port, ctx)
+        values.append(_random_value(port, shape, rng))
+    return values
+
+
+def call_kernel(layer: type[Layer], params, ctx: Context, inputs, *, t: int = 5, python: bool = False,
+                state: Mapping[str, np.ndarray] | None = None) -> list[np.ndarray]:
+    """Call the kernel once on ``inputs``; returns the outputs (NaN-filled beforehand)."""
+    outputs = []
+    for port in layer.outputs.values():
+        out = np.empty(_shape(port, ctx), dtype=port.dtype)
+        out[...] = np.nan if port.dtype.kind == "f" else 0
+        outputs.append(out)
+    state = dict(state) if state is not None else layer.initial_state(params, ctx)
+    args: list[Any] = [*inputs, *outputs, *[state[n] for n in layer.state]]
+    if layer.uses_frame_index:
+        args.append(t)
+    args += list(layer.constants(params, ctx))
+    kernel = layer.kernel.py_func if python and hasattr(layer.kernel, "py_func") else layer.kernel
+    kernel(*args)
+    return outputs
+
+
+def check_layer(layer: type[Layer], *, params: Mapping[str, Any] | None = None,
+                size: tuple[int, int] = (6, 8), fps: float = 30.0, seed: int = 0) -> None:
+    """Run the core checks on one layer type; raise AssertionError on the first failure."""
+    check_layer_class(layer)
+    p = layer.Params.model_validate(dict(params or {}))
+    ctx = Context(fps=fps, height=size[0], width=size[1])
+    state = layer.initial_state(p, ctx)
+    missing = [n for n in layer.state if n not in state]
+    assert not missing, f"{layer.name}: initial_state() lacks {missing}"
+
+    n_args = len(layer.inputs) + len(layer.outputs) + len(layer.state) + \
+        int(layer.uses_frame_index) + len(layer.constants(p, ctx))
+    func = getattr(layer.kernel, "py_func", layer.kernel)
+    sig = inspect.signature(func)
+    if not any(q.kind == q.VAR_POSITIONAL for q in sig.parameters.values()):
+        assert len(sig.parameters) == n_args, (
+            f"{layer.name}: kernel takes {len(sig.parameters)} arguments but the calling convention "
+            f"passes {n_args} (inputs, outputs, state, [t], constants)")
+
+    rng = np.random.default_rng(seed)
+    inputs = make_inputs(layer, p, ctx, rng)
+    first = call_kernel(layer, p, ctx, inputs, state=_copy(state))
+    for name, out in zip(layer.outputs, first):
+        if out.dtype.kind == "f":
+            assert not np.isnan(out).any(), f"{layer.name}: kernel left output {name!r} partly unwritten"
+    again = call_kernel(layer, p, ctx, inputs, state=_copy(state))
+    for name, a, b in zip(layer.outputs, first, again):
+        assert np.array_equal(a, b), f"{layer.name}: output {name!r} differs between two identical calls"
+    if hasattr(layer.kernel, "py_func"):
+        py = call_kernel(layer, p, ctx, inputs, python=True, state=_copy(state))
+        for name, a, b in zip(layer.outputs, first, py):
+            assert np.allclose(a, b, rtol=1e-4, atol=1e-3), (
+                f"{layer.name}: output {name!r} differs between the compiled kernel and its Python source")
+
+
+def _copy(state: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    return {k: np.array(v, copy=True) for k, v in state.items()}
