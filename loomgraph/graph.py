@@ -142,7 +142,11 @@ def _schema_choices(loc: Loc) -> list[str]:
 def _first_error(doc: Document, exc: ValidationError, prefix: Loc = (),
                  choices: Iterable[str] | None = None, what: str = "key") -> GraphFileError:
     """Turn the first pydantic error into one GraphFileError with line and key path."""
-    err = exc.errors()[0]
+    errors = exc.errors()
+    # an edge given as a mapping also fails the plain-string branch of the union
+    errors = [e for e in errors if e["type"] != "string_type"] or errors
+    # a misspelt key also shows up as a missing one: report the misspelling
+    err = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
     # drop the names pydantic inserts for union members, e.g. ('inputs', 'x', 'str')
     loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and (p in ("str", "EdgeSpec")
                                                                       or "[" in p)))

@@ -1,0 +1,21 @@
+"""Shared fixtures: paths to the repository's graphs and the real crash clips."""
+
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+GRAPHS = REPO / "graphs"
+CRASH = REPO.parent / "shared" / "data" / "crash"
+
+
+@pytest.fixture
+def crash_dir():
+    if not CRASH.is_dir():
+        pytest.skip("the crash clips (../shared/data/crash) are not next to this checkout")
+    return CRASH
+
+
+@pytest.fixture
+def tpm_text():
+    return (GRAPHS / "tpm.yaml").read_text()
