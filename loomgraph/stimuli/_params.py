@@ -24,7 +24,7 @@ from loomgraph.errors import InputError, did_you_mean
 
 from ._textures import TEXTURES, check_texture_name
 
-Motion = Literal["loomlike", "constant"]
+Motion = Literal["exponential", "loomlike", "constant"]
 
 # Strings that mean "no value" for an optional parameter given on the command line.
 _NONE_WORDS = {"none", "null", "~", ""}

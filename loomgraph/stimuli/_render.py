@@ -56,10 +56,33 @@ def loom_profile(n: int, ratio: float) -> np.ndarray:
     return progress
 
 
+def exponential_profile(n: int, ratio: float) -> np.ndarray:
+    """Progress 0..1 over ``n`` frames for a size growing exponentially by ``ratio``.
+
+    The thesis (3.2.5) says the looming disk's speed "changed in an exponential
+    manner": d(t) = d0 · ratio^(t / (n-1)), so the progress is
+    (ratio^s − 1) / (ratio − 1) with s = t / (n-1).  Unlike the hyperbolic
+    1/(t_c − t) profile, whose last frame doubles the size, every frame grows by
+    the same factor.
+    """
+    if n < 1:
+        raise ValueError("n must be at least 1")
+    if ratio <= 1:
+        raise ValueError("ratio must be larger than 1")
+    if n == 1:
+        return np.ones(1)
+    s = np.arange(n, dtype=np.float64) / (n - 1)
+    progress = (ratio ** s - 1.0) / (ratio - 1.0)
+    progress[0], progress[-1] = 0.0, 1.0
+    return progress
+
+
 def motion_progress(n: int, motion: str, ratio: float) -> np.ndarray:
-    """Progress 0..1 over ``n`` frames: loom-like (see :func:`loom_profile`) or constant."""
+    """Progress 0..1 over ``n`` frames: exponential, loom-like (hyperbolic) or constant."""
     if motion == "loomlike":
         return loom_profile(n, ratio)
+    if motion == "exponential":
+        return exponential_profile(n, ratio)
     if n == 1:
         return np.ones(1)
     return np.linspace(0.0, 1.0, n)

@@ -20,9 +20,11 @@ from ._render import Disk, DiskPainter, motion_progress, with_static_frames
 
 class _ApproachParams(DiskSceneParams):
     motion: Motion = Field(
-        "loomlike",
-        description="'loomlike': diameter grows as 1/(t_c - t), an object approaching at "
-                    "constant speed; 'constant': diameter changes linearly in time")
+        "exponential",
+        description="[choice] 'exponential' (default): diameter grows by the same factor "
+                    "every frame, the thesis' 'speed changed in an exponential manner' "
+                    "(3.2.5); 'loomlike': diameter grows as 1/(t_c - t), an object "
+                    "approaching at constant speed; 'constant': diameter changes linearly")
     approach_time: float = Field(
         1.0, gt=0, le=3600,
         description="duration of the size change, in s (used when approach_frames is none)")

@@ -35,8 +35,9 @@ class TranslatingParams(DiskSceneParams):
 
     diameter: float = Field(20.0, gt=0, le=100_000, description="disk diameter, in px")
     motion: Motion = Field(
-        "loomlike",
-        description="'loomlike': position follows the accelerating looming time course; "
+        "exponential",
+        description="[choice] 'exponential' (default): position follows the looming disk's "
+                    "exponential time course; 'loomlike': the hyperbolic 1/(t_c - t) course; "
                     "'constant': constant speed")
     speed: float = Field(
         100.0, gt=0, le=1_000_000,
@@ -74,7 +75,7 @@ def render_translating(params: TranslatingParams, *, size, fps, seed):
     if params.motion == "constant":
         xs = start + direction * step * np.arange(n)
     else:
-        xs = start + (end - start) * motion_progress(n, "loomlike", params.loom_ratio)
+        xs = start + (end - start) * motion_progress(n, params.motion, params.loom_ratio)
     xs = with_static_frames(xs, params.leading_frames, params.hold_frames)
     y = (height - 1) / 2 if params.center_y is None else params.center_y
     painter = DiskPainter(height, width, params)
@@ -132,7 +133,7 @@ def render_diverging(params: DivergingParams, *, size, fps, seed):
     if params.motion == "constant":
         radii = params.start_radius + params.speed * np.arange(n) / fps
     else:
-        radii = params.start_radius + travel * motion_progress(n, "loomlike", params.loom_ratio)
+        radii = params.start_radius + travel * motion_progress(n, params.motion, params.loom_ratio)
     radii = with_static_frames(radii, params.leading_frames, params.hold_frames)
     cx = (width - 1) / 2 if params.center_x is None else params.center_x
     cy = (height - 1) / 2 if params.center_y is None else params.center_y

@@ -95,10 +95,21 @@ def test_looming_grows_monotonically_to_end_size():
     assert centroid_y(frames[-1]) == pytest.approx((SIZE[0] - 1) / 2, abs=1e-3)
 
 
-def test_looming_diameter_is_hyperbolic():
-    """1 / diameter falls linearly in time: an object approaching at constant speed."""
+def test_looming_diameter_grows_exponentially_by_default():
+    """The thesis' default: the diameter grows by the same factor every frame."""
     n = 30
     frames = generate("looming", {"approach_frames": n, "leading_frames": 0}, size=SIZE)
+    expected = 40.0 ** (np.arange(n) / (n - 1))
+    measured = np.array([equivalent_diameter(f) for f in frames])
+    big = expected > 4
+    np.testing.assert_allclose(measured[big], expected[big], rtol=0.03)
+
+
+def test_looming_diameter_is_hyperbolic():
+    """motion=loomlike: 1 / diameter falls linearly in time (constant approach speed)."""
+    n = 30
+    frames = generate("looming", {"approach_frames": n, "leading_frames": 0,
+                                  "motion": "loomlike"}, size=SIZE)
     t = np.arange(n) / (n - 1)
     expected = 1.0 / (1.0 + t * (1 / 40 - 1))
     measured = np.array([equivalent_diameter(f) for f in frames])
@@ -381,7 +392,7 @@ def test_out_of_range_parameter_message():
 
 
 @pytest.mark.parametrize("name, overrides, pattern", [
-    ("looming", {"motion": "lomlike"}, r"one of 'loomlike', 'constant'.*did you mean "
+    ("looming", {"motion": "lomlike"}, r"one of 'exponential', 'loomlike', 'constant'.*did you mean "
                                        r"'loomlike'"),
     ("looming", {"approach_frames": "many"}, r"'approach_frames' must be a whole number"),
     ("looming", {"end_size": 0.5}, r"end_size \(0.5\) must be larger than start_size"),
