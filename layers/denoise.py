@@ -7,7 +7,7 @@ from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
 
-from .stencil import MEAN9, correlate3x3
+from ._stencil import MEAN9, correlate3x3
 
 
 @njit(cache=True, nogil=True)

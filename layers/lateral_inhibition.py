@@ -8,7 +8,7 @@ from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
 
-from .stencil import KERNELS, correlate3x3
+from ._stencil import KERNELS, correlate3x3
 
 
 @njit(cache=True, nogil=True)

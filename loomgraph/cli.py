@@ -156,6 +156,9 @@ def build_parser() -> argparse.ArgumentParser:
     lay = sub.add_parser("layers", help="list the registered layer types, or describe one")
     lay.add_argument("name", nargs="?")
     lay.set_defaults(func=cmd_layers)
+
+    from .commands import register_all
+    register_all(sub)
     return p
 
 

@@ -60,7 +60,7 @@ class Graph:
     name: str
     description: str
     fps: float
-    size: tuple[int, int]
+    size: tuple[int, int] | None        # None: the input's own size (`size: native`)
     inputs: dict[str, Port]
     nodes: dict[str, Node]
     edges: list[Edge]
@@ -83,7 +83,8 @@ class Graph:
         return self.nodes[ref.owner].layer.outputs[ref.port]
 
     def context(self, fps: float | None = None, size: tuple[int, int] | None = None) -> Context:
-        h, w = size or self.size
+        """The run context; a native-size graph without ``size`` is described at 96 × 128."""
+        h, w = size or self.size or (96, 128)
         return Context(fps=float(fps or self.fps), height=int(h), width=int(w))
 
     def with_params(self, overrides: Mapping[str, Any]) -> "Graph":
@@ -184,7 +185,9 @@ def _build(doc: Document, registry: Registry) -> Graph:
     except ValidationError as exc:
         raise _first_error(doc, exc) from None
 
-    graph_params = {"fps": spec.fps, "height": spec.size[0], "width": spec.size[1], **spec.params}
+    size = None if spec.size == "native" else spec.size
+    height, width = size or (0, 0)
+    graph_params = {"fps": spec.fps, "height": height, "width": width, **spec.params}
     for reserved in ("fps", "height", "width"):
         if reserved in spec.params:
             raise doc.error(f"{reserved!r} is set by the graph's fps/size keys; rename this "
@@ -206,7 +209,7 @@ def _build(doc: Document, registry: Registry) -> Graph:
         params = _validate_params(doc, layer, raw, loc + ("params",))
         nodes[name] = Node(name, layer, params, raw, loc)
 
-    graph = Graph(name=spec.name, description=spec.description, fps=spec.fps, size=spec.size,
+    graph = Graph(name=spec.name, description=spec.description, fps=spec.fps, size=size,
                   inputs=inputs, nodes=nodes, edges=[], outputs={}, probes=list(spec.probes),
                   document=doc, spec=spec, graph_params=graph_params, registry=registry)
     _resolve_edges(graph)

@@ -62,13 +62,18 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
         fps = getattr(frames, "fps", None) or graph.fps
     if fps <= 0 or not np.isfinite(fps):
         raise ParameterError(f"fps must be a positive number (got {fps})")
+    source = source or getattr(frames, "name", None) or "array"
     size = tuple(size) if size else graph.size
+    stream = _frame_stream(graph, frames, size, source)
+    if size is None:  # a native-size graph: bind to the first frame's size
+        first = next(stream)
+        size = first.shape[:2]
+        stream = itertools.chain([first], stream)
     context = graph.context(fps=fps, size=size)
     if total is None:
         total = getattr(frames, "n_frames", None)
         if total is None and isinstance(frames, np.ndarray):
             total = len(frames)
-    source = source or getattr(frames, "name", None) or "array"
 
     probes = list(dict.fromkeys(list(graph.probes) + list(probes)))
     records: dict[str, Any] = {f"out:{k}": ref for k, ref in graph.outputs.items()}
@@ -85,7 +90,6 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
         def executor(chunks, t0):
             return interpreter.run_chunk(plan, chunks, t0, jit=jit)
 
-    stream = _frame_stream(graph, frames, size, source)
     bar = None
     if progress:
         from tqdm import tqdm

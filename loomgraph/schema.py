@@ -6,7 +6,7 @@
     name: tpm
     description: ...
     fps: 30                      # default frame rate; a video's own fps wins
-    size: [96, 128]              # processing frame size H, W
+    size: [96, 128]              # processing frame size H, W, or `native` (the input's)
     params:                      # graph-level constants, used as $name in nodes
       t_c: 10
     inputs:
@@ -64,7 +64,7 @@ class GraphSpec(Strict):
     name: str = Field(min_length=1)
     description: str = ""
     fps: float = Field(30.0, gt=0, le=100_000)
-    size: tuple[int, int] = (96, 128)
+    size: tuple[int, int] | Literal["native"] = (96, 128)
     params: dict[str, Any] = Field(default_factory=dict)
     inputs: dict[str, Literal["frame", "rgb", "scalar", "flag"]] = Field(min_length=1)
     nodes: dict[str, NodeSpec] = Field(min_length=1)
@@ -73,8 +73,8 @@ class GraphSpec(Strict):
 
     @field_validator("size")
     @classmethod
-    def _positive_size(cls, value: tuple[int, int]) -> tuple[int, int]:
-        if not all(1 <= v <= 65_536 for v in value):
+    def _positive_size(cls, value):
+        if value != "native" and not all(1 <= v <= 65_536 for v in value):
             raise ValueError("each of H and W must be between 1 and 65536")
         return value
 

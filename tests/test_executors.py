@@ -78,3 +78,11 @@ def test_probe_of_an_input_port_sees_the_delayed_value():
     d, x = r.probes["denoise_on.d"], r.probes["lateral_on.x"]
     assert np.all(x[0] == 0)
     np.testing.assert_array_equal(x[1:], d[:-1])
+
+
+def test_native_size_graph_binds_to_the_input(tmp_path):
+    text = (GRAPHS / "tpm.yaml").read_text().replace("size: [96, 128]", "size: native")
+    graph = loomgraph.loads(text)
+    assert graph.size is None
+    r = graph.run(generate("looming", size=(30, 40)), fps=30, probes=["on_off.off"])
+    assert r.probes["on_off.off"].shape[1:] == (30, 40)
