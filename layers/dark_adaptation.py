@@ -1,0 +1,148 @@
+"""R3 dark adaptation, in colour (thesis 4.1–4.5) and in grey (5.1–5.4, 6.1–6.4)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from loomgraph import Layer, LayerParams, Port, param
+
+
+@njit(cache=True, nogil=True)
+def normalised_response(v, n, mean):
+    """Steps 1–2 for one pixel value: ``ψ = I^n``, ``ψ' = ψ / (ψ + I_m)`` (0 when both are 0)."""
+    if v < 0.0:  # grey levels are 0..255; a negative value is treated as black
+        v = 0.0
+    psi = v ** n
+    den = psi + mean
+    return psi / den if den > 0.0 else 0.0
+
+
+@njit(cache=True, nogil=True)
+def adapt_channel(src, dst, n, out_scale, quantize, use_lut):
+    """Dark-adapt one channel ``src`` into ``dst`` (both H × W).
+
+    The channel mean I_m is of the RAW input.  ψ' is non-decreasing in I, so
+    its min and max over the frame are ψ' of the darkest and brightest pixel.
+    When every pixel is a whole grey level 0..255 (uint8 input) and
+    ``use_lut`` is set, each of the 256 possible outputs is computed once and
+    looked up; otherwise every pixel is computed.  Both paths evaluate the same
+    float64 expression, so they agree exactly.
+    """
+    h, w = src.shape
+    total = 0.0
+    lo = math.inf
+    hi = -math.inf
+    whole = True
+    for y in range(h):
+        for x in range(w):
+            v = np.float64(src[y, x])
+            total += v
+            if v < lo:
+                lo = v
+            if v > hi:
+                hi = v
+            if whole and (v < 0.0 or v > 255.0 or v != math.floor(v)):
+                whole = False
+    mean = total / (h * w)
+    f_lo = normalised_response(lo, n, mean)
+    span = normalised_response(hi, n, mean) - f_lo
+    if not span > 0.0:  # a flat channel: I' = 0 where max = min
+        for y in range(h):
+            for x in range(w):
+                dst[y, x] = 0.0
+        return
+    if use_lut and whole:
+        table = np.empty(256, np.float64)
+        for v in range(256):
+            r = out_scale * ((normalised_response(np.float64(v), n, mean) - f_lo) / span)
+            table[v] = math.floor(r + 0.5) if quantize else r
+        for y in range(h):
+            for x in range(w):
+                dst[y, x] = table[int(src[y, x])]
+    else:
+        for y in range(h):
+            for x in range(w):
+                r = out_scale * ((normalised_response(np.float64(src[y, x]), n, mean) - f_lo) / span)
+                dst[y, x] = math.floor(r + 0.5) if quantize else r
+
+
+@njit(cache=True, nogil=True)
+def dark_adaptation_rgb_kernel(rgb, enhanced, exponents, out_scale, quantize, use_lut):
+    for c in range(3):
+        adapt_channel(rgb[:, :, c], enhanced[:, :, c], exponents[c], out_scale, quantize, use_lut)
+
+
+@njit(cache=True, nogil=True)
+def dark_adaptation_grey_kernel(luminance, l_o, n, out_scale, quantize, use_lut):
+    adapt_channel(luminance, l_o, n, out_scale, quantize, use_lut)
+
+
+_DOC_STEPS = """
+    Per channel c, with ``I_c`` the raw input (0..255):
+
+    1. power law ``ψ_c = I_c ^ n_c`` (4.2 / 5.2 / 6.1);
+    2. divisive normalisation ``ψ'_c = ψ_c / (ψ_c + I_mc)`` where ``I_mc`` is
+       the mean of the RAW input channel, not of ψ_c (4.4 / 5.3 / 6.2–6.3);
+    3. adaptive rescaling ``I'_c = (ψ'_c − min ψ'_c) / (max ψ'_c − min ψ'_c)``,
+       0 where max = min (4.5 / 5.4 / 6.4).
+
+    The output is ``out_scale · I'_c``, rounded half up to whole grey levels
+    when ``quantize`` is set (uint8 output).  For whole grey levels 0..255
+    every step is a function of the pixel value once ``I_mc`` is known, so
+    with ``lookup: true`` a 256-entry table per channel computes it exactly.
+"""
+
+
+class DarkAdaptation(Layer):
+    __doc__ = """R3 dark adaptation of a colour image (thesis eq. 4.1–4.5; MODELS.md R3).
+""" + _DOC_STEPS + """
+    Colour enhancement (chapter 4): ``n_R, n_G, n_B = 0.6, 0.5, 0.4`` and
+    ``255 · I'_c`` as uint8 RGB.
+"""
+
+    name = "dark_adaptation"
+    inputs = {"rgb": Port("rgb", "colour image, 0..255 per channel")}
+    outputs = {"enhanced": Port("rgb", "dark-adapted image, 0..out_scale per channel")}
+
+    class Params(LayerParams):
+        n_r: float = param(0.6, gt=0, le=4, doc="power-law exponent n_R of the red channel (4.2a)")
+        n_g: float = param(0.5, gt=0, le=4, doc="power-law exponent n_G of the green channel (4.2b)")
+        n_b: float = param(0.4, gt=0, le=4, doc="power-law exponent n_B of the blue channel (4.2c)")
+        out_scale: float = param(255.0, gt=0, doc="output = out_scale · I' (255: grey levels)")
+        quantize: bool = param(True, doc="round the output to whole levels (uint8 RGB output)")
+        lookup: bool = param(True, doc="use the exact 256-entry table for whole-level input")
+
+    @staticmethod
+    def constants(params, context):
+        exponents = np.array([params.n_r, params.n_g, params.n_b], np.float64)
+        return (exponents, float(params.out_scale), bool(params.quantize), bool(params.lookup))
+
+    kernel = dark_adaptation_rgb_kernel
+
+
+class DarkAdaptationGrey(Layer):
+    __doc__ = """R3 dark adaptation of a grey frame (thesis eq. 5.1–5.4, 6.1–6.4; MODELS.md R3).
+""" + _DOC_STEPS + """
+    The DLMCE L layer uses ``n = 0.4`` and outputs ``L_o ∈ [0, 1]``
+    (``out_scale: 1``, ``quantize: false``).
+"""
+
+    name = "dark_adaptation_grey"
+    inputs = {"luminance": Port("frame", "grey frame, 0..255")}
+    outputs = {"l_o": Port("frame", "dark-adapted luminance L_o, 0..out_scale")}
+
+    class Params(LayerParams):
+        n: float = param(0.4, gt=0, le=4, doc="power-law exponent n (5.2 / 6.1, Table 5.1)")
+        out_scale: float = param(1.0, gt=0, doc="output = out_scale · I' (1: L_o in [0, 1])")
+        quantize: bool = param(False, doc="round the output to whole levels")
+        lookup: bool = param(True, doc="use the exact 256-entry table for whole-level input")
+
+    @staticmethod
+    def constants(params, context):
+        return (float(params.n), float(params.out_scale), bool(params.quantize),
+                bool(params.lookup))
+
+    kernel = dark_adaptation_grey_kernel

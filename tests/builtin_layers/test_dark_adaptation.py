@@ -1,0 +1,52 @@
+import numpy as np
+
+from layers.dark_adaptation import DarkAdaptation, DarkAdaptationGrey
+from loomgraph.layer import Context
+
+from .helpers import run
+
+CTX = Context(fps=30.0, height=12, width=16)
+
+
+def reference(channel, n, scale, quantize):
+    """MODELS.md R3 written out with numpy in float64."""
+    i = channel.astype(np.float64)
+    psi = i ** n
+    psi_n = psi / (psi + i.mean())            # the mean of the RAW channel
+    out = (psi_n - psi_n.min()) / (psi_n.max() - psi_n.min())
+    out = scale * out
+    return np.floor(out + 0.5) if quantize else out
+
+
+def test_colour_matches_eq_4_2_to_4_5():
+    rgb = np.random.default_rng(0).integers(0, 90, (12, 16, 3)).astype(np.float32)
+    (out,) = run(DarkAdaptation, [rgb], ctx=CTX)
+    for c, n in enumerate((0.6, 0.5, 0.4)):
+        np.testing.assert_array_equal(out[..., c], reference(rgb[..., c], n, 255, True))
+
+
+def test_grey_matches_eq_5_2_to_5_4():
+    lum = np.random.default_rng(1).integers(0, 40, (12, 16)).astype(np.float32)
+    (l_o,) = run(DarkAdaptationGrey, [lum], ctx=CTX)
+    np.testing.assert_allclose(l_o, reference(lum, 0.4, 1, False), rtol=0, atol=1e-7)
+    assert l_o.min() == 0.0 and l_o.max() == 1.0
+
+
+def test_lookup_table_and_float_path_agree_exactly():
+    lum = np.random.default_rng(2).integers(0, 256, (12, 16)).astype(np.float32)
+    (lut,) = run(DarkAdaptationGrey, [lum], ctx=CTX, lookup=True)
+    (flt,) = run(DarkAdaptationGrey, [lum], ctx=CTX, lookup=False)
+    np.testing.assert_array_equal(lut, flt)
+
+
+def test_fractional_input_uses_the_float_path():
+    lum = np.random.default_rng(3).uniform(0, 30, (12, 16)).astype(np.float32)
+    (l_o,) = run(DarkAdaptationGrey, [lum], ctx=CTX)
+    np.testing.assert_allclose(l_o, reference(lum, 0.4, 1, False), atol=1e-6)
+
+
+def test_flat_channel_gives_zero():
+    rgb = np.full((12, 16, 3), 17.0, np.float32)
+    rgb[..., 0] = 0.0
+    (out,) = run(DarkAdaptation, [rgb], ctx=CTX)
+    assert np.all(out == 0)
