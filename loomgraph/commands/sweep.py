@@ -1,0 +1,51 @@
+"""``loomgraph sweep SWEEP.yaml --out DIR``: run an ablation / parameter sweep on Dask."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("sweep", help="run a sweep (graph edits × parameters × datasets) on Dask")
+    p.add_argument("sweep", help="sweep file (YAML)")
+    p.add_argument("--out", help="results folder (default: out/sweeps/NAME)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="a running Dask scheduler (tcp://host:port or a scheduler file); "
+                        "default: a local cluster of worker processes")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="worker processes of the local cluster (default: the CPU count)")
+    p.add_argument("--dry-run", action="store_true", help="print the task list and exit")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..sweep import Store, load_sweep, run_sweep
+    sweep = load_sweep(args.sweep)
+    out = Path(args.out) if args.out else Path("out") / "sweeps" / sweep.name
+    store = Store(out)
+    done = store.finished_ids()
+    if args.dry_run:
+        failed = {t["id"] for t in sweep.tasks if store.failure_path(t["id"]).exists()}
+        print(f"sweep {sweep.name}: {len(sweep.tasks)} tasks ({len(sweep.models)} models × "
+              f"{len(sweep.points)} parameter points × "
+              f"{sum(len(v) for v in sweep.datasets.values())} sequences), "
+              f"{sum(t['id'] in done for t in sweep.tasks)} finished in {out}")
+        print(f"{'id':16}  {'status':7}  model / parameters / dataset / sequence")
+        for t in sweep.tasks:
+            status = "done" if t["id"] in done else "failed" if t["id"] in failed else "pending"
+            print(f"{t['id']}  {status:7}  {t['model']} / {t['point']} / {t['dataset']} / {t['item']}")
+        return 0
+    report = run_sweep(sweep, out, scheduler=args.scheduler, workers=args.workers,
+                       progress=not args.quiet and sys.stderr.isatty())
+    print(f"sweep {sweep.name}: {report.total} tasks, {report.skipped} already finished, "
+          f"{report.ok} ran now, {report.failed} failed ({report.seconds:.1f} s"
+          + (f" on {report.cluster}" if report.cluster else "") + ")")
+    for tid, error in report.errors[:10]:
+        print(f"  failed {tid}: {error}")
+    if len(report.errors) > 10:
+        print(f"  ... {len(report.errors) - 10} more in {out / 'failures'}")
+    print(f"  results: {out / 'results.csv'}\n  summary: {out / 'summary.csv'}\n"
+          f"  report:  loomgraph report {out}")
+    return 1 if report.failed else 0

@@ -1,0 +1,149 @@
+"""Running a sweep's tasks on Dask distributed, resumably.
+
+By default a :class:`distributed.LocalCluster` of worker *processes* (one
+thread each) runs on this machine; given a scheduler address (``tcp://host:port``)
+or a scheduler file, the tasks run on that cluster instead.
+
+Each task's result is written into the sweep folder by the worker the moment
+it finishes (see :mod:`loomgraph.sweep.storage`).  A rerun skips every task
+whose result is there; a task that raises is recorded in ``failures/`` and
+the sweep carries on; a task whose worker dies is rescheduled by Dask on
+another worker (at most ``distributed.scheduler.allowed-failures`` times, then
+it is recorded as failed with Dask's ``KilledWorker`` error).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import sys
+import time
+import uuid
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import LoomgraphError
+from .loader import Sweep
+from .storage import Store, now
+from .tasks import describe, execute_task
+from .tables import write_tables
+
+
+@dataclass
+class RunReport:
+    run_id: str
+    total: int
+    skipped: int                     # finished before this run
+    ok: int = 0
+    failed: int = 0
+    reused: int = 0                  # rescheduled after finishing: the result was reused
+    errors: list[tuple[str, str]] = field(default_factory=list)
+    seconds: float = 0.0
+    cluster: str = ""
+
+
+def new_run_id() -> str:
+    return time.strftime("%Y%m%d-%H%M%S") + f"-{os.getpid()}-{uuid.uuid4().hex[:6]}"
+
+
+def pending_tasks(sweep: Sweep, store: Store) -> list[dict[str, Any]]:
+    done = store.finished_ids()
+    return [t for t in sweep.tasks if t["id"] not in done]
+
+
+def _client(scheduler: str | None, workers: int | None):
+    """A Dask client and the cluster it owns (None when connecting to a running one)."""
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:  # pragma: no cover - a pinned dependency
+        raise LoomgraphError("loomgraph sweep needs dask[distributed]: pip install -e .") from None
+    if scheduler:
+        kwargs = {"scheduler_file": scheduler} if Path(scheduler).is_file() else {"address": scheduler}
+        try:
+            return Client(timeout="15s", **kwargs), None
+        except (OSError, TimeoutError) as exc:
+            raise LoomgraphError(f"--scheduler {scheduler}: cannot reach a Dask scheduler ({exc}); "
+                                 "start one with `dask scheduler` and `dask worker ADDRESS`, or "
+                                 "leave out --scheduler to run on this machine") from None
+    n = workers or max(1, min(os.cpu_count() or 1, 8))
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    return Client(cluster), cluster
+
+
+def run_sweep(sweep: Sweep, out_dir: str | Path, *, scheduler: str | None = None,
+              workers: int | None = None, progress: bool = False) -> RunReport:
+    """Run every unfinished task of ``sweep``; results go to ``out_dir``."""
+    if workers is not None and workers < 1:
+        raise LoomgraphError(f"--workers {workers}: give at least 1")
+    if scheduler and workers:
+        raise LoomgraphError("--workers starts a local cluster; with --scheduler the cluster's own "
+                             "workers run the tasks: drop one of the two")
+    store = Store(out_dir)
+    store.prepare(sweep.name, sweep.text, sweep.plan())
+    todo = pending_tasks(sweep, store)
+    run_id = new_run_id()
+    report = RunReport(run_id=run_id, total=len(sweep.tasks), skipped=len(sweep.tasks) - len(todo))
+    started, t0 = now(), time.perf_counter()
+    record = {"run": run_id, "started": started, "pid": os.getpid(), "tasks": report.total,
+              "skipped": report.skipped, "submitted": len(todo), "status": "running"}
+    store.write_run(run_id, record)
+    if todo:
+        _execute(sweep, store, todo, report, scheduler, workers, progress)
+    report.seconds = time.perf_counter() - t0
+    write_tables(store, sweep.plan())
+    store.write_run(run_id, {**record, "status": "finished", "finished": now(),
+                             "seconds": report.seconds, "ok": report.ok, "failed": report.failed,
+                             "reused": report.reused, "cluster": report.cluster})
+    return report
+
+
+def _execute(sweep, store, todo, report, scheduler, workers, progress) -> None:
+    from dask.distributed import as_completed
+    from tqdm import tqdm
+
+    client, cluster = _client(scheduler, workers)
+    try:
+        info = client.scheduler_info()
+        report.cluster = (f"{scheduler or 'LocalCluster'} with {len(info.get('workers', {}))} "
+                          "workers")
+        out_dir = str(store.root.resolve())
+        futures = {}
+        for task in todo:
+            future = client.submit(execute_task, task, out_dir, report.run_id,
+                                   key=f"loomgraph-{task['id']}", pure=False, retries=0)
+            futures[future] = task
+        bar = tqdm(total=len(todo), unit="task", desc=sweep.name, file=sys.stderr,
+                   disable=not progress, dynamic_ncols=True)
+        with bar:
+            for future in as_completed(futures):
+                task = futures.pop(future)
+                try:
+                    row = future.result()
+                except Exception as exc:  # the task never returned: KilledWorker, lost scheduler
+                    row = _record_lost(store, task, report.run_id, exc)
+                future.release()
+                if row.get("status") == "ok":
+                    report.ok += 1
+                    report.reused += bool(row.get("reused"))
+                else:
+                    report.failed += 1
+                    report.errors.append((task["id"], row.get("error", "?")))
+                bar.set_postfix(ok=report.ok, failed=report.failed, refresh=False)
+                bar.update(1)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _record_lost(store: Store, task: dict[str, Any], run_id: str, exc: BaseException) -> dict:
+    """A task Dask gave up on (e.g. its workers kept dying): record it as failed."""
+    existing = store.read_result(task["id"])
+    if existing is not None:   # it did finish; only the reply was lost
+        return {**existing, "reused": True}
+    row = {**describe(task), "status": "failed", "error": f"{type(exc).__name__}: {exc}",
+           "run": run_id, "finished": now(), "worker": "scheduler"}
+    store.write_failure(task["id"], row)
+    return row
