@@ -195,8 +195,10 @@ def parse_edit(item: Any, doc: Document | None = None, loc: Loc = ()) -> _Edit:
         err = _first_error(doc, exc, loc + (kind,),
                            choices=[f.alias or n for n, f in model.model_fields.items()],
                            what="key")
-        if wrapped and err.key:  # drop the synthetic wrapper name from the key path
-            err = _doc_error(doc, err.bare_message, _strip(loc + (kind,), err.key, wrapped))
+        key_loc = _strip(loc + (kind,), err.key or "", wrapped) if wrapped else None
+        if key_loc is not None or not doc.file:  # drop the synthetic wrapper name; EditError
+            err = _doc_error(doc, err.bare_message,
+                             key_loc if key_loc is not None else _loc_of(err.key))
         raise err from None
 
 
@@ -206,6 +208,10 @@ def _strip(prefix: Loc, key: str, wrapper: str) -> Loc:
     if rest.startswith(wrapper):
         rest = rest[len(wrapper):].lstrip(".")
     return prefix + tuple(p for p in rest.split(".") if p)
+
+
+def _loc_of(key: str | None) -> Loc:
+    return tuple(p for p in (key or "").split(".") if p)
 
 
 def _doc_error(doc: Document, message: str, loc: Loc) -> GraphFileError:
@@ -237,6 +243,7 @@ class _State:
     touched: dict[str, int] = field(default_factory=dict)
     index: int = 0
     kind: str = ""
+    parsed: list = field(default_factory=list)
 
     # -- bookkeeping
     def touch(self, *loc) -> None:
@@ -275,27 +282,6 @@ class _State:
         owner, dot, port = text.partition(".")
         return owner, (port if dot else None)
 
-    def source_kind(self, text: str) -> str | None:
-        """The port kind a source text refers to, if it resolves."""
-        owner, port = self.split_ref(text)
-        if owner in self.data.get("inputs", {}) and port is None:
-            return str(self.data["inputs"][owner])
-        if owner not in self.nodes:
-            return None
-        outputs = self.layer_of(owner).outputs
-        if port is None:
-            port = next(iter(outputs)) if len(outputs) == 1 else None
-        return outputs[port].kind if port in outputs else None
-
-    def refers_to(self, text: str, owner: str, port: str) -> bool:
-        o, p = self.split_ref(text)
-        if o != owner:
-            return False
-        if p is None:
-            outputs = self.layer_of(owner).outputs
-            return len(outputs) == 1 and next(iter(outputs)) == port
-        return p == port
-
 
 def _edge(value: Any) -> tuple[str, int]:
     """An edge value (``"src"`` or ``{from, delay}``) → (source text, delay)."""
@@ -309,17 +295,6 @@ def _edge(value: Any) -> tuple[str, int]:
 
 def _edge_value(src: str, delay: int) -> Any:
     return {"from": src, "delay": delay} if delay else src
-
-
-def _consumers(state: _State, owner: str, port: str) -> list[tuple[str, str]]:
-    """(node, input port) pairs reading ``owner.port``."""
-    found = []
-    for name, node in state.nodes.items():
-        for in_port, value in (node.get("inputs") or {}).items():
-            src, _ = _edge(value)
-            if state.refers_to(src, owner, port):
-                found.append((name, in_port))
-    return found
 
 
 def _apply_set(state: _State, edit: SetEdit) -> None:
@@ -371,21 +346,22 @@ def _apply_swap(state: _State, edit: SwapEdit) -> None:
                        "NEW_PORT: SOURCE}}`", "inputs")
     node["inputs"] = inputs
     node["layer"] = edit.layer
-    # consumers read the old layer's ports: rename, or check they still exist
+    # consumers read the old layer's ports: rename them as asked; a port the new layer
+    # lacks is left for a later `connect` (or the loader's error, blamed on this swap)
     for old_port in old.outputs:
         new_port = edit.outputs.get(old_port, old_port)
-        for consumer, in_port in _consumers_by_layer(state, edit.node, old_port, old):
-            src, delay = _edge(state.nodes[consumer]["inputs"][in_port])
-            if new_port not in new.outputs:
-                state.fail(f"{consumer}.{in_port} reads {edit.node}.{old_port}, which layer "
-                           f"{new.name!r} does not have{did_you_mean(old_port, new.outputs)}; "
-                           f"rename it with `outputs: {{{old_port}: NEW_PORT}}`", "outputs")
+        for consumer, in_port in _consumers(state, edit.node, old_port, old):
+            _, delay = _edge(state.nodes[consumer]["inputs"][in_port])
             state.nodes[consumer]["inputs"][in_port] = _edge_value(f"{edit.node}.{new_port}", delay)
             state.touch("nodes", consumer, "inputs", in_port)
         for name, text in list((state.data.get("outputs") or {}).items()):
             if _refers_with(state, text, edit.node, old_port, old):
                 state.data["outputs"][name] = f"{edit.node}.{new_port}"
                 state.touch("outputs", name)
+    for old_port in edit.outputs:
+        if old_port not in old.outputs:
+            state.fail(f"layer {old.name!r} has no output {old_port!r}"
+                       f"{did_you_mean(old_port, old.outputs)}", "outputs", old_port)
     state.touch("nodes", edit.node)
 
 
@@ -396,7 +372,8 @@ def _refers_with(state: _State, text: str, owner: str, port: str, layer) -> bool
     return p == port or (p is None and list(layer.outputs) == [port])
 
 
-def _consumers_by_layer(state: _State, owner: str, port: str, layer) -> list[tuple[str, str]]:
+def _consumers(state: _State, owner: str, port: str, layer) -> list[tuple[str, str]]:
+    """(node, input port) pairs reading ``owner.port`` (``owner`` has type ``layer``)."""
     found = []
     for name, node in state.nodes.items():
         for in_port, value in (node.get("inputs") or {}).items():
@@ -423,7 +400,7 @@ def _apply_remove(state: _State, edit: RemoveEdit) -> None:
                 target = own_inputs[same[0]]
             elif len(same) > 1:
                 target = "ambiguous"
-        for consumer, in_port in _consumers(state, edit.node, out_port):
+        for consumer, in_port in _consumers(state, edit.node, out_port, layer):
             if consumer == edit.node:
                 continue
             c_edges = state.nodes[consumer]["inputs"]
@@ -539,6 +516,22 @@ _APPLY = {"set": _apply_set, "swap": _apply_swap, "remove": _apply_remove, "add"
           "ffi": _apply_ffi}
 
 
+def edit_document(graph: Graph, edits: Iterable[Any]) -> tuple[dict[str, Any], "_State"]:
+    """Apply ``edits`` to a copy of the graph's document, without rebuilding the graph.
+
+    Raises :class:`EditError` for an edit that does not fit (a missing node,
+    parameter or port); whether the result is a valid graph is the loader's
+    business (:func:`apply_edits`).
+    """
+    parsed = parse_edits(list(edits), loc=("edits",))
+    state = _State(data=copy.deepcopy(graph.document.data), registry=graph.registry)
+    for i, edit in enumerate(parsed):
+        state.index, state.kind = i, edit.kind
+        _APPLY[edit.kind](state, edit)
+    state.parsed = parsed
+    return state.data, state
+
+
 def apply_edits(graph: Graph, edits: Iterable[Any], *, name: str | None = None) -> Graph:
     """A new graph: ``graph`` with ``edits`` applied and re-validated by the loader.
 
@@ -546,12 +539,8 @@ def apply_edits(graph: Graph, edits: Iterable[Any], *, name: str | None = None) 
     Raises :class:`EditError` naming the edit (``edits[2].remove.node``).
     ``name`` renames the result (default: the graph's name).
     """
-    parsed = parse_edits(list(edits), loc=("edits",))
-    data = copy.deepcopy(graph.document.data)
-    state = _State(data=data, registry=graph.registry)
-    for i, edit in enumerate(parsed):
-        state.index, state.kind = i, edit.kind
-        _APPLY[edit.kind](state, edit)
+    data, state = edit_document(graph, edits)
+    parsed = state.parsed
     if name:
         data["name"] = name
     label = f"{graph.file} + {len(parsed)} edit{'s' if len(parsed) != 1 else ''}" if parsed \
@@ -596,60 +585,56 @@ def canonical(graph: Graph) -> dict[str, Any]:
 def diff_graphs(a: Graph, b: Graph) -> list[_Edit]:
     """Edits that turn model ``a`` into model ``b`` (``apply_edits(a, diff) ≅ b``).
 
-    The order is: graph parameters, added nodes, swapped layers, removed nodes
-    (plain ``remove`` where the automatic rewiring already gives ``b``'s
-    edges), then the remaining rewired edges, node parameters, FFI and outputs.
+    In order: the frame rate, added nodes, swapped layers, removed nodes
+    (consumers first; a plain ``remove`` where the automatic rewiring applies,
+    else their consumers are connected to ``b``'s sources first), the edges
+    still to rewire, node parameters, FFI and graph outputs.
     """
     ca, cb = canonical(a), canonical(b)
     edits: list[_Edit] = []
     if ca["fps"] != cb["fps"]:
         edits.append(SetEdit(values={"fps": _plain(cb["fps"])}))
-    added = [n for n in b.nodes if n not in a.nodes]
-    removed = [n for n in a.order if n not in b.nodes]
     common = [n for n in b.nodes if n in a.nodes]
-    for n in added:
-        spec = b.spec.nodes[n]
-        edits.append(AddEdit(node=n, layer=b.nodes[n].layer.name,
-                             params=_changed_params(b.nodes[n]),
-                             inputs={p: _edge_value(s, d) for p, (s, d) in cb["nodes"][n]["inputs"].items()},
-                             doc=spec.doc))
+    for n in b.nodes:
+        if n not in a.nodes:
+            edits.append(AddEdit(node=n, layer=b.nodes[n].layer.name,
+                                 params=_changed_params(b.nodes[n]),
+                                 inputs=_inputs_of(cb, n), doc=b.spec.nodes[n].doc))
     for n in common:
         if ca["nodes"][n]["layer"] != cb["nodes"][n]["layer"]:
-            old_ports = a.nodes[n].layer.outputs
-            new_ports = b.nodes[n].layer.outputs
-            renames = {}
-            if len(old_ports) == 1 and len(new_ports) == 1 and list(old_ports) != list(new_ports):
-                renames = {next(iter(old_ports)): next(iter(new_ports))}
+            dropped = {p: None for p in ca["nodes"][n]["inputs"] if p not in cb["nodes"][n]["inputs"]}
             edits.append(SwapEdit(node=n, layer=cb["nodes"][n]["layer"],
                                   params=_changed_params(b.nodes[n]),
-                                  inputs={p: _edge_value(s, d) for p, (s, d)
-                                          in cb["nodes"][n]["inputs"].items()}
-                                  | {p: None for p in ca["nodes"][n]["inputs"]
-                                     if p not in cb["nodes"][n]["inputs"]},
-                                  outputs=renames))
+                                  inputs=_inputs_of(cb, n) | dropped,
+                                  outputs=_renames(a.nodes[n].layer, b.nodes[n].layer)))
+    removed = _consumers_first(a, [n for n in a.nodes if n not in b.nodes])
+    removes: list[_Edit] = []
+    pre: dict[str, Any] = {}
     for n in removed:
-        edits.append(RemoveEdit(node=n))
         try:
-            apply_edits(a, edits)
+            edit_document(a, edits + _pre_edits(pre) + removes + [RemoveEdit(node=n)])
         except EditError:
-            # the automatic rewiring is not defined here: name b's source for each output
-            edits[-1] = RemoveEdit(node=n, rewire=_rewire_from(a, b, n))
-    current = _try_apply(a, edits)
-    cc = canonical(current) if current is not None else None
+            # the automatic rewiring does not give b: connect n's consumers to b's sources first
+            data, _ = edit_document(a, edits + _pre_edits(pre) + removes)
+            for consumer, port, src, _delay in _edges_of(data, a.registry):
+                if src.partition(".")[0] == n and consumer in b.nodes:
+                    want = cb["nodes"][consumer]["inputs"].get(port)
+                    pre[f"{consumer}.{port}"] = None if want is None else _edge_value(*want)
+        removes.append(RemoveEdit(node=n))
+    edits += _pre_edits(pre) + removes
+    data, _ = edit_document(a, edits)
+    have = {(c, p): (s, d) for c, p, s, d in _edges_of(data, a.registry)}
     connect, disconnect = {}, []
     for n in b.nodes:
-        want = cb["nodes"][n]["inputs"]
-        have = cc["nodes"][n]["inputs"] if cc and n in cc["nodes"] else {}
-        for port, (src, delay) in want.items():
-            if have.get(port) != (src, delay):
-                connect[f"{n}.{port}"] = _edge_value(src, delay)
-        for port in have:
-            if port not in want:
-                disconnect.append(f"{n}.{port}")
-    if connect:
-        edits.append(ConnectEdit(edges=connect))
-    if disconnect:
-        edits.append(DisconnectEdit(ports=disconnect))
+        for port, edge in cb["nodes"][n]["inputs"].items():
+            if have.get((n, port)) != edge:
+                connect[f"{n}.{port}"] = _edge_value(*edge)
+    for (n, port) in have:
+        if n in b.nodes and port not in cb["nodes"][n]["inputs"]:
+            disconnect.append(f"{n}.{port}")
+    edits += [ConnectEdit(edges=connect)] if connect else []
+    edits += [DisconnectEdit(ports=disconnect)] if disconnect else []
+
     values: dict[str, Any] = {}
     ffi_changed = []
     for n in common:
@@ -673,13 +658,63 @@ def diff_graphs(a: Graph, b: Graph) -> list[_Edit]:
         edits.append(SetEdit(values=values))
     if ffi is not None:
         edits.append(FfiEdit(enabled=bool(ffi)))
-    current = _try_apply(a, edits)
-    have_out = canonical(current)["outputs"] if current is not None else ca["outputs"]
+    data, _ = edit_document(a, edits)
+    have_out = {k: _normal_ref(v, data, a.registry) for k, v in (data.get("outputs") or {}).items()}
     out_changes = {k: v for k, v in cb["outputs"].items() if have_out.get(k) != v}
     out_changes |= {k: None for k in have_out if k not in cb["outputs"]}
     if out_changes:
         edits.append(OutputsEdit(outputs=out_changes))
     return edits
+
+
+def _consumers_first(graph: Graph, names: list[str]) -> list[str]:
+    """``names`` in file order, except that a node comes after the nodes that read it."""
+    readers = {n: {e.dst.owner for e in graph.edges if e.src.owner == n and e.dst.owner != n}
+               for n in names}
+    left, out = list(names), []
+    while left:
+        pick = next((n for n in left if not (readers[n] & set(left))), left[0])
+        out.append(pick)
+        left.remove(pick)
+    return out
+
+
+def _pre_edits(pre: dict[str, Any]) -> list[_Edit]:
+    connect = {k: v for k, v in pre.items() if v is not None}
+    gone = [k for k, v in pre.items() if v is None]
+    return ([ConnectEdit(edges=connect)] if connect else []) + \
+        ([DisconnectEdit(ports=gone)] if gone else [])
+
+
+def _inputs_of(c: dict[str, Any], node: str) -> dict[str, Any]:
+    return {p: _edge_value(s, d) for p, (s, d) in c["nodes"][node]["inputs"].items()}
+
+
+def _renames(old, new) -> dict[str, str]:
+    """A single-output layer swapped for another: its consumers follow the new port."""
+    if len(old.outputs) == 1 and len(new.outputs) == 1 and list(old.outputs) != list(new.outputs):
+        return {next(iter(old.outputs)): next(iter(new.outputs))}
+    return {}
+
+
+def _normal_ref(text: str, data: dict[str, Any], registry: Registry) -> str:
+    """``node`` → ``node.port`` for a single-output node; graph inputs stay bare."""
+    owner, dot, port = str(text).partition(".")
+    if dot or owner in (data.get("inputs") or {}) or owner not in data.get("nodes", {}):
+        return str(text)
+    try:
+        outputs = registry.get(data["nodes"][owner]["layer"]).outputs
+    except RegistryError:
+        return str(text)
+    return f"{owner}.{next(iter(outputs))}" if len(outputs) == 1 else str(text)
+
+
+def _edges_of(data: dict[str, Any], registry: Registry):
+    """(consumer, port, normalised source, delay) of every input edge in a document."""
+    for name, node in (data.get("nodes") or {}).items():
+        for port, value in (node.get("inputs") or {}).items():
+            src, delay = _edge(value)
+            yield name, port, _normal_ref(src, data, registry), delay
 
 
 def _plain(value):
@@ -691,27 +726,6 @@ def _changed_params(node) -> dict[str, Any]:
     defaults = type(node.params)().model_dump(mode="json")
     values = node.params.model_dump(mode="json")
     return {k: _plain(v) for k, v in values.items() if defaults.get(k) != v}
-
-
-def _rewire_from(a: Graph, b: Graph, removed: str) -> dict[str, Any]:
-    """For each output of ``removed`` that ``a``'s nodes read, where ``b`` connects them."""
-    rewire = {}
-    for edge in a.edges:
-        if edge.src.owner != removed or edge.dst.owner == removed:
-            continue
-        consumer = b.nodes.get(edge.dst.owner)
-        if consumer is None or edge.dst.port not in consumer.inputs:
-            continue
-        new = consumer.inputs[edge.dst.port]
-        rewire.setdefault(edge.src.port, _edge_value(str(new.src), max(0, new.delay - edge.delay)))
-    return rewire
-
-
-def _try_apply(a: Graph, edits: list[_Edit]) -> Graph | None:
-    try:
-        return apply_edits(a, edits)
-    except LoomgraphError:
-        return None
 
 
 def same_model(a: Graph, b: Graph) -> bool:
@@ -740,5 +754,6 @@ def format_edits(edits: Iterable[_Edit], width: int = 100) -> str:
     return "\n".join(out) + ("\n" if out else "")
 
 
-__all__ = ["EDIT_KINDS", "EditError", "apply_edits", "canonical", "diff_graphs", "edit_to_data",
+__all__ = ["EDIT_KINDS", "EditError", "apply_edits", "canonical", "diff_graphs", "edit_document",
+           "edit_to_data",
            "format_edits", "parse_edit", "parse_edits", "same_model"]
