@@ -1,0 +1,60 @@
+"""Sparse weighted least-squares solves shared by the LIME, BIMEF and Tanaka layers.
+
+Each of these enhancers ends in the same linear system on the pixel grid,
+
+    (Diag(μ) + λ (D_xᵀ Diag(w_x) D_x + D_yᵀ Diag(w_y) D_y)) x = Diag(μ) b + λ (D_xᵀ w_x g_x + D_yᵀ w_y g_y),
+
+where D_x, D_y are forward differences with a zero gradient past the last column/row.
+With μ = 1 and g = 0 it is the weighted smoothing of LIME's sped-up solver and of the
+relative-total-variation smoothing that BIMEF borrows; with small μ and target gradients g
+it is the screened Poisson integration of a gradient-domain method.  No library ships this
+exact operator, so it is assembled here with scipy.sparse and solved by SuperLU.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import spsolve
+
+
+def _difference(n: int) -> sp.csr_matrix:
+    """(n × n) forward difference with the last row zero (no gradient past the border)."""
+    if n == 1:
+        return sp.csr_matrix((1, 1))
+    main = -np.ones(n)
+    main[-1] = 0.0
+    upper = np.ones(n - 1)
+    return sp.diags([main, upper], [0, 1], shape=(n, n), format="csr")
+
+
+def gradients(image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Forward differences (∂x, ∂y) of a 2-D image, zero past the last column / row."""
+    gx = np.zeros_like(image)
+    gy = np.zeros_like(image)
+    gx[:, :-1] = image[:, 1:] - image[:, :-1]
+    gy[:-1, :] = image[1:, :] - image[:-1, :]
+    return gx, gy
+
+
+def solve(b: np.ndarray, wx: np.ndarray, wy: np.ndarray, lam: float, *,
+          mu: np.ndarray | float = 1.0, gx: np.ndarray | None = None,
+          gy: np.ndarray | None = None) -> np.ndarray:
+    """Solve the system in the module docstring for an (H, W) image; returns (H, W) float64."""
+    h, w = b.shape
+    n = h * w
+    # Row-major flattening: x changes fastest, so D_x acts within a row and D_y across rows.
+    dx = sp.kron(sp.identity(h, format="csr"), _difference(w), format="csr")
+    dy = sp.kron(_difference(h), sp.identity(w, format="csr"), format="csr")
+    wx_d = sp.diags(np.ravel(wx).astype(np.float64))
+    wy_d = sp.diags(np.ravel(wy).astype(np.float64))
+    mu_v = np.broadcast_to(np.asarray(mu, np.float64), (h, w)).ravel()
+    a = sp.diags(mu_v) + lam * (dx.T @ wx_d @ dx + dy.T @ wy_d @ dy)
+    rhs = mu_v * np.ravel(b).astype(np.float64)
+    if gx is not None:
+        rhs = rhs + lam * (dx.T @ (np.ravel(wx) * np.ravel(gx)))
+    if gy is not None:
+        rhs = rhs + lam * (dy.T @ (np.ravel(wy) * np.ravel(gy)))
+    if n == 1:
+        return (rhs / a.diagonal()).reshape(h, w)
+    return spsolve(a.tocsc(), rhs).reshape(h, w)

@@ -1,0 +1,105 @@
+"""BIMEF: bio-inspired multi-exposure fusion (Ying, Li & Gao 2017; thesis ref. [172], §4.2.1)."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from loomgraph import Layer, LayerParams, Port, param
+
+from ._weighted_smoothing import gradients, solve
+
+
+def brightness_transfer(p: np.ndarray, k: float, a: float, b: float) -> np.ndarray:
+    """The camera response model's BTF ``g(P, k) = e^{b (1 − k^a)} · P^{k^a}``."""
+    gamma = k ** a
+    return np.exp(b * (1.0 - gamma)) * np.power(np.maximum(p, 0.0), gamma)
+
+
+def image_entropy(values: np.ndarray) -> float:
+    """Shannon entropy (bits) of values in 0..1 quantised to 256 levels (MATLAB ``entropy``)."""
+    q = np.clip(np.rint(np.asarray(values) * 255.0), 0, 255).astype(np.int64)
+    counts = np.bincount(q.ravel(), minlength=256).astype(np.float64)
+    p = counts[counts > 0] / counts.sum()
+    return float(-(p * np.log2(p)).sum())
+
+
+def texture_smooth(t_b: np.ndarray, lam: float, window: int, sharpness: float) -> np.ndarray:
+    """Edge-preserving smoothing of the illumination with relative-total-variation weights
+    ``W_d = 1 / (|box_window ∗ ∂_d t| · |∂_d t| + sharpness)`` and ``(I + λ L_W) t = t_b``."""
+    gx, gy = gradients(t_b)
+    box_x = cv2.blur(gx, (window, 1), borderType=cv2.BORDER_REFLECT)
+    box_y = cv2.blur(gy, (1, window), borderType=cv2.BORDER_REFLECT)
+    wx = 1.0 / (np.abs(box_x * window) * np.abs(gx) + sharpness)
+    wy = 1.0 / (np.abs(box_y * window) * np.abs(gy) + sharpness)
+    return solve(t_b, wx, wy, lam)
+
+
+def bimef_enhance(rgb: np.ndarray, *, mu: float, a: float, b: float, lam: float, window: int,
+                  sharpness: float, dark: float, k_max: float) -> tuple[np.ndarray, float]:
+    """Enhance a 0..255 RGB image; returns (enhanced RGB 0..255, the chosen exposure ratio k)."""
+    image = np.asarray(rgb, np.float64) / 255.0
+    h, w = image.shape[:2]
+    # scene illumination: max over channels, smoothed at half resolution
+    t_b = image.max(axis=2)
+    hh, hw = max(1, h // 2), max(1, w // 2)
+    small = cv2.resize(t_b, (hw, hh), interpolation=cv2.INTER_AREA)
+    t = cv2.resize(texture_smooth(small, lam, window, sharpness), (w, h),
+                   interpolation=cv2.INTER_LINEAR)
+    t = np.clip(t, 0.0, 1.0)
+    # exposure ratio: maximise the entropy of the brightened dark pixels (geometric mean of RGB)
+    y = np.cbrt(np.prod(np.maximum(cv2.resize(image, (50, 50), interpolation=cv2.INTER_AREA), 0),
+                        axis=2))
+    is_dark = cv2.resize(t, (50, 50), interpolation=cv2.INTER_AREA) < dark
+    if is_dark.any():
+        y_dark = y[is_dark]
+        k = float(minimize_scalar(lambda kk: -image_entropy(brightness_transfer(y_dark, kk, a, b)),
+                                  bounds=(1.0, k_max), method="bounded").x)
+        exposed = np.minimum(brightness_transfer(image, k, a, b), 1.0)
+    else:
+        k, exposed = 1.0, image
+    weight = (t ** mu)[..., None]                                   # W = T^μ
+    fused = image * weight + exposed * (1.0 - weight)
+    return (np.clip(fused, 0.0, 1.0) * 255.0).astype(np.float32), k
+
+
+def bimef_kernel(rgb, enhanced, mu, a, b, lam, window, sharpness, dark, k_max):
+    enhanced[...] = bimef_enhance(rgb, mu=mu, a=a, b=b, lam=lam, window=window,
+                                  sharpness=sharpness, dark=dark, k_max=k_max)[0]
+
+
+class Bimef(Layer):
+    """BIMEF low-light enhancement (Ying, Li & Gao 2017, arXiv:1711.00591; thesis §4.2.1).
+
+    Two "exposures" are fused.  The scene illumination ``T`` is ``max_c I^c`` smoothed,
+    at half resolution, by relative-total-variation weights (``λ = 0.5``, box window 5,
+    sharpness 0.001) and a sparse solve.  The synthetic exposure is
+    ``J = g(I, k) = e^{b(1−k^a)} I^{k^a}``, the camera response model with
+    ``a = −0.3293, b = 1.1258``.  Its ratio ``k ∈ [1, 7]`` maximises the entropy of the
+    brightened geometric-mean luminance of the dark pixels (T < 0.5, on a 50 × 50
+    thumbnail).  The result is ``I · W + J · (1 − W)`` with ``W = T^μ`` and ``μ = 0.5``.
+    A library-calling (plain Python) kernel.
+    """
+
+    name = "bimef"
+    inputs = {"rgb": Port("rgb", "colour image, 0..255")}
+    outputs = {"enhanced": Port("rgb", "enhanced colour image, 0..255")}
+
+    class Params(LayerParams):
+        mu: float = param(0.5, gt=0, doc="μ of the fusion weight W = T^μ")
+        a: float = param(-0.3293, doc="camera response parameter a")
+        b: float = param(1.1258, doc="camera response parameter b")
+        lam: float = param(0.5, gt=0, doc="λ of the illumination smoothing")
+        window: int = param(5, ge=1, le=101, unit="px", doc="box window of the texture weights")
+        sharpness: float = param(1e-3, gt=0, doc="ε of the texture weights")
+        dark: float = param(0.5, gt=0, le=1, doc="illumination below which a pixel is dark")
+        k_max: float = param(7.0, gt=1, doc="largest exposure ratio searched")
+
+    @staticmethod
+    def constants(params, context):
+        return (float(params.mu), float(params.a), float(params.b), float(params.lam),
+                int(params.window), float(params.sharpness), float(params.dark),
+                float(params.k_max))
+
+    kernel = staticmethod(bimef_kernel)

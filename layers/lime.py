@@ -1,0 +1,76 @@
+"""LIME: low-light enhancement by illumination-map estimation (Guo, Li & Ling 2017; thesis §4.2.1)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import cv2
+import numpy as np
+
+from loomgraph import Layer, LayerParams, Port, param
+
+from ._weighted_smoothing import gradients, solve
+
+
+def structure_weights(t_hat: np.ndarray, strategy: str, sigma: float,
+                      eps: float) -> tuple[np.ndarray, np.ndarray]:
+    """LIME's weights W_d (the paper's strategies I–III): 'ones', 'inverse' or 'gaussian' (strategy III)."""
+    gx, gy = gradients(t_hat)
+    if strategy == "ones":
+        return np.ones_like(gx), np.ones_like(gy)
+    if strategy == "inverse":
+        return 1.0 / (np.abs(gx) + eps), 1.0 / (np.abs(gy) + eps)
+    # III: W_d(x) = Σ_y G_σ(x, y) / (|Σ_y G_σ(x, y) ∇_d T̂(y)| + ε); the Gaussian sums to 1
+    blur = lambda g: cv2.GaussianBlur(g, (0, 0), sigma, borderType=cv2.BORDER_REFLECT)
+    return 1.0 / (np.abs(blur(gx)) + eps), 1.0 / (np.abs(blur(gy)) + eps)
+
+
+def lime_enhance(rgb: np.ndarray, *, lam: float, sigma: float, gamma: float, strategy: str,
+                 eps: float) -> tuple[np.ndarray, np.ndarray]:
+    """Enhance a 0..255 RGB image; returns (enhanced RGB 0..255, refined illumination T)."""
+    image = np.asarray(rgb, np.float64) / 255.0
+    t_hat = image.max(axis=2)                                       # T̂ = max_c L^c
+    wx, wy = structure_weights(t_hat, strategy, sigma, eps)
+    gx, gy = gradients(t_hat)
+    # the sped-up solver: (I + α Σ_d D_dᵀ Diag(W_d / (|∇_d T̂| + ε)) D_d) t = t̂
+    t = solve(t_hat, wx / (np.abs(gx) + eps), wy / (np.abs(gy) + eps), lam)
+    t = np.clip(t, eps, 1.0) ** gamma                               # gamma correction of T
+    out = np.clip(image / t[..., None], 0.0, 1.0)                   # R = L / T (Retinex)
+    return (out * 255.0).astype(np.float32), t
+
+
+def lime_kernel(rgb, enhanced, lam, sigma, gamma, strategy, eps):
+    enhanced[...] = lime_enhance(rgb, lam=lam, sigma=sigma, gamma=gamma, strategy=strategy,
+                                 eps=eps)[0]
+
+
+class Lime(Layer):
+    """LIME low-light enhancement (Guo, Li & Ling, IEEE TIP 2017; thesis ref. [20], §4.2.1).
+
+    Initial illumination ``T̂(x) = max_c L^c(x)``; refined by the sped-up solver
+    ``min_T ‖T̂ − T‖² + λ Σ_x Σ_{d∈{h,v}} W_d(x) (∇_d T(x))² / (|∇_d T̂(x)| + ε)``, i.e. the
+    sparse system ``(I + λ Σ_d D_dᵀ Diag(W_d / (|∇_d T̂| + ε)) D_d) t = t̂`` (scipy.sparse);
+    the weights ``W_d`` follow ``strategy`` (default III: Gaussian-weighted gradients,
+    σ = 2).  Then ``T ← T^γ`` and ``R = L / T`` per channel, clipped to 0..255.  λ = 0.15,
+    σ = 2, γ = 0.8 as the authors' code.  Their optional BM3D denoising step is not part of
+    the comparison and is left out.  A library-calling (plain Python) kernel.
+    """
+
+    name = "lime"
+    inputs = {"rgb": Port("rgb", "colour image, 0..255")}
+    outputs = {"enhanced": Port("rgb", "enhanced colour image, 0..255")}
+
+    class Params(LayerParams):
+        lam: float = param(0.15, gt=0, doc="λ (α in the paper), weight of the structure term")
+        sigma: float = param(2.0, gt=0, unit="px", doc="σ of strategy III's Gaussian")
+        gamma: float = param(0.8, gt=0, doc="γ of the illumination's gamma correction")
+        strategy: Literal["gaussian", "inverse", "ones"] = param(
+            "gaussian", choice=True, doc="weight strategy: gaussian (III), inverse (II), ones (I)")
+        eps: float = param(1e-3, gt=0, choice=True, doc="ε in the weights [choice: 1e-3]")
+
+    @staticmethod
+    def constants(params, context):
+        return (float(params.lam), float(params.sigma), float(params.gamma), params.strategy,
+                float(params.eps))
+
+    kernel = staticmethod(lime_kernel)
