@@ -1,0 +1,33 @@
+# TD+CLAHE: temporal differencing |I(t) − I(t−1)| > threshold (thesis 2.5.1, eq. 2.15)
+# after the CLAHE low-light enhancer (graphs/enhance_clahe.yaml).
+# Thesis 5.2.4, Fig. 5.11, Table 5.2.  Written by `loomgraph combine --all`; do not edit.
+loomgraph: 1
+name: td_clahe
+description: TD+CLAHE motion cues (thesis ch. 5 baseline)
+fps: 120
+size: [96, 128]
+
+params:
+  threshold: 10.0
+
+inputs:
+  rgb: rgb
+
+nodes:
+  enhance:                  # CLAHE
+    layer: clahe
+    params: {clip_limit: 0.03, tiles: 8}
+    inputs:
+      rgb: rgb
+  grey:                     # the enhanced frame's luma
+    layer: luma
+    inputs:
+      rgb: enhance.enhanced
+  cues:                     # temporal differencing, eq. 2.15
+    layer: temporal_differencing
+    params: {threshold: $threshold}
+    inputs:
+      luminance: grey.luminance
+
+outputs:
+  cue: cues.cue
