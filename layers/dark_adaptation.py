@@ -21,63 +21,103 @@ def normalised_response(v, n, mean):
 
 
 @njit(cache=True, nogil=True)
-def adapt_channel(src, dst, n, out_scale, quantize, use_lut):
-    """Dark-adapt one channel ``src`` into ``dst`` (both H × W).
+def adapted_value(v, n, mean, f_lo, span, out_scale, quantize):
+    """Step 3 and the output scale for one pixel value: ``out_scale · (ψ' − min ψ') / span``."""
+    r = out_scale * ((normalised_response(v, n, mean) - f_lo) / span)
+    return math.floor(r + 0.5) if quantize else r
 
-    The channel mean I_m is of the RAW input.  ψ' is non-decreasing in I, so
-    its min and max over the frame are ψ' of the darkest and brightest pixel.
-    When every pixel is a whole grey level 0..255 (uint8 input) and
-    ``use_lut`` is set, each of the 256 possible outputs is computed once and
-    looked up; otherwise every pixel is computed.  Both paths evaluate the same
-    float64 expression, so they agree exactly.
+
+@njit(cache=True, nogil=True)
+def channel_plan(total, count, lo, hi, n, out_scale, quantize, use_lut, whole, table):
+    """Per-channel constants from the frame statistics: (mean, min ψ', span, flat, lookup).
+
+    The channel mean I_m is of the RAW input.  ψ' is non-decreasing in I, so its min and max
+    over the frame are ψ' of the darkest and brightest pixel.  When every pixel is a whole
+    grey level 0..255 (uint8 input) and ``use_lut`` is set, ``table`` receives the 256
+    possible outputs; both paths evaluate the same float64 expression, so they agree exactly.
     """
-    h, w = src.shape
+    mean = total / count
+    f_lo = normalised_response(lo, n, mean)
+    span = normalised_response(hi, n, mean) - f_lo
+    flat = not span > 0.0                  # a flat channel: I' = 0 where max = min
+    lookup = use_lut and whole and not flat
+    if lookup:
+        for v in range(256):
+            table[v] = adapted_value(np.float64(v), n, mean, f_lo, span, out_scale, quantize)
+    return mean, f_lo, span, flat, lookup
+
+
+@njit(cache=True, nogil=True)
+def is_whole_level(v):
+    return 0.0 <= v <= 255.0 and v == math.floor(v)
+
+
+@njit(cache=True, nogil=True)
+def dark_adaptation_rgb_kernel(rgb, enhanced, exponents, out_scale, quantize, use_lut):
+    h, w, _ = rgb.shape
+    total = np.zeros(3)
+    lo = np.full(3, math.inf)
+    hi = np.full(3, -math.inf)
+    whole = np.ones(3, np.bool_)
+    for y in range(h):                     # pass 1: the statistics of the raw channels
+        for x in range(w):
+            for c in range(3):
+                v = np.float64(rgb[y, x, c])
+                total[c] += v
+                lo[c] = min(lo[c], v)
+                hi[c] = max(hi[c], v)
+                if whole[c] and not is_whole_level(v):
+                    whole[c] = False
+    tables = np.empty((3, 256))
+    mean = np.empty(3)
+    f_lo = np.empty(3)
+    span = np.empty(3)
+    flat = np.empty(3, np.bool_)
+    lookup = np.empty(3, np.bool_)
+    for c in range(3):
+        mean[c], f_lo[c], span[c], flat[c], lookup[c] = channel_plan(
+            total[c], h * w, lo[c], hi[c], exponents[c], out_scale, quantize, use_lut,
+            whole[c], tables[c])
+    for y in range(h):                     # pass 2: steps 1-3 by table or by formula
+        for x in range(w):
+            for c in range(3):
+                if flat[c]:
+                    enhanced[y, x, c] = 0.0
+                elif lookup[c]:
+                    enhanced[y, x, c] = tables[c, int(rgb[y, x, c])]
+                else:
+                    enhanced[y, x, c] = adapted_value(np.float64(rgb[y, x, c]), exponents[c],
+                                                      mean[c], f_lo[c], span[c], out_scale,
+                                                      quantize)
+
+
+@njit(cache=True, nogil=True)
+def dark_adaptation_grey_kernel(luminance, l_o, n, out_scale, quantize, use_lut):
+    h, w = luminance.shape
     total = 0.0
     lo = math.inf
     hi = -math.inf
     whole = True
     for y in range(h):
         for x in range(w):
-            v = np.float64(src[y, x])
+            v = np.float64(luminance[y, x])
             total += v
-            if v < lo:
-                lo = v
-            if v > hi:
-                hi = v
-            if whole and (v < 0.0 or v > 255.0 or v != math.floor(v)):
+            lo = min(lo, v)
+            hi = max(hi, v)
+            if whole and not is_whole_level(v):
                 whole = False
-    mean = total / (h * w)
-    f_lo = normalised_response(lo, n, mean)
-    span = normalised_response(hi, n, mean) - f_lo
-    if not span > 0.0:  # a flat channel: I' = 0 where max = min
-        for y in range(h):
-            for x in range(w):
-                dst[y, x] = 0.0
-        return
-    if use_lut and whole:
-        table = np.empty(256, np.float64)
-        for v in range(256):
-            r = out_scale * ((normalised_response(np.float64(v), n, mean) - f_lo) / span)
-            table[v] = math.floor(r + 0.5) if quantize else r
-        for y in range(h):
-            for x in range(w):
-                dst[y, x] = table[int(src[y, x])]
-    else:
-        for y in range(h):
-            for x in range(w):
-                r = out_scale * ((normalised_response(np.float64(src[y, x]), n, mean) - f_lo) / span)
-                dst[y, x] = math.floor(r + 0.5) if quantize else r
-
-
-@njit(cache=True, nogil=True)
-def dark_adaptation_rgb_kernel(rgb, enhanced, exponents, out_scale, quantize, use_lut):
-    for c in range(3):
-        adapt_channel(rgb[:, :, c], enhanced[:, :, c], exponents[c], out_scale, quantize, use_lut)
-
-
-@njit(cache=True, nogil=True)
-def dark_adaptation_grey_kernel(luminance, l_o, n, out_scale, quantize, use_lut):
-    adapt_channel(luminance, l_o, n, out_scale, quantize, use_lut)
+    table = np.empty(256)
+    mean, f_lo, span, flat, lookup = channel_plan(total, h * w, lo, hi, n, out_scale, quantize,
+                                                  use_lut, whole, table)
+    for y in range(h):
+        for x in range(w):
+            if flat:
+                l_o[y, x] = 0.0
+            elif lookup:
+                l_o[y, x] = table[int(luminance[y, x])]
+            else:
+                l_o[y, x] = adapted_value(np.float64(luminance[y, x]), n, mean, f_lo, span,
+                                          out_scale, quantize)
 
 
 _DOC_STEPS = """

@@ -103,7 +103,8 @@ def is_stateless(graph) -> bool:
 
 def to_uint8(values: np.ndarray) -> np.ndarray:
     """Round and clip 0..255 values to uint8."""
-    return np.clip(np.floor(np.asarray(values, np.float64) + 0.5), 0, 255).astype(np.uint8)
+    a = np.asarray(values, np.float32)
+    return np.clip(np.floor(a + np.float32(0.5)), 0, 255).astype(np.uint8)
 
 
 def _run(graph, frames: np.ndarray, fps: float | None = None) -> np.ndarray:

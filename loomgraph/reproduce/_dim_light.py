@@ -1,0 +1,107 @@
+"""What the chapter 4–6 sections share: photographs, dim sequences, models and figure helpers."""
+
+from __future__ import annotations
+
+import functools
+import io
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+GRAPHS = Path(__file__).resolve().parents[2] / "graphs"
+THESIS_SIZE = (96, 128)
+QUICK_SIZE = (48, 64)
+FPS = 120.0                     # the thesis' dim-light sequences (τ = 8.33 ms, Tables 5.1, 6.1)
+
+#: colour photographs shipped inside the scikit-image wheel (read offline)
+PHOTOS = ("astronaut", "chelsea", "coffee", "rocket")
+
+#: the chapter-4 darkening: (peak grey level, photo-electrons at the peak) for each condition
+DARKNESS = {"dark": (64.0, 256.0), "very dark": (24.0, 96.0)}
+
+
+@functools.lru_cache(maxsize=None)
+def graph(stem: str):
+    import loomgraph
+    return loomgraph.load(GRAPHS / f"{stem}.yaml")
+
+
+def has_graph(stem: str) -> bool:
+    return (GRAPHS / f"{stem}.yaml").is_file()
+
+
+def size(options) -> tuple[int, int]:
+    return QUICK_SIZE if options.quick else THESIS_SIZE
+
+
+@functools.lru_cache(maxsize=None)
+def photo(name: str) -> np.ndarray:
+    """A scikit-image colour photograph as uint8 RGB (read from the installed wheel)."""
+    import cv2
+    import skimage.data
+    folder = os.path.dirname(skimage.data.__file__)
+    path = os.path.join(folder, {"rocket": "rocket.jpg"}.get(name, f"{name}.png"))
+    image = cv2.imread(path, cv2.IMREAD_COLOR)
+    if image is None:
+        raise FileNotFoundError(f"scikit-image photograph {path} is missing")
+    image = cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+    image.setflags(write=False)
+    return image
+
+
+def darkened_photo(name: str, condition: str, seed: int = 0, scale: float = 1.0) -> np.ndarray:
+    """The photograph taken in dim light: gamma darkening to the peak, then the camera model."""
+    from ..stimuli.camera import darken_and_record
+    image = photo(name)
+    if scale != 1.0:
+        import cv2
+        image = cv2.resize(image, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+    peak, photons = DARKNESS[condition]
+    return darken_and_record(image.astype(np.float32), peak=peak, photons=photons,
+                             seed=seed).astype(np.uint8)
+
+
+def enhancement_methods() -> dict[str, str]:
+    """Label → graph stem of every enhancement graph present (dark adaptation first)."""
+    found = {"Dark adaptation (proposed)": "dark_adaptation"}
+    labels = {"clahe": "CLAHE", "hdr": "HDR", "lime": "LIME", "bimef": "BIMEF",
+              "tanaka": "Tanaka's"}
+    for path in sorted(GRAPHS.glob("enhance_*.yaml")):
+        key = path.stem[len("enhance_"):]
+        found[labels.get(key, key)] = path.stem
+    return found
+
+
+def timed(fn, *args, repeat: int = 1):
+    """(result, best wall time in s) of ``fn(*args)`` over ``repeat`` calls."""
+    best, out = float("inf"), None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        out = fn(*args)
+        best = min(best, time.perf_counter() - start)
+    return out, best
+
+
+def figure(width: float, height: float):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    return buf.getvalue()
+
+
+def thesis_note(fig, text: str) -> None:
+    """Print the thesis' figure (its reported finding) beside the measured one."""
+    fig.supxlabel("Thesis: " + text, fontsize=8, color="0.25", wrap=True)
+
+
+def frame_text(frame: int | None) -> str:
+    return "–" if frame is None else str(frame)
