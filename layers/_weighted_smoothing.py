@@ -8,14 +8,16 @@ where D_x, D_y are forward differences with a zero gradient past the last column
 With μ = 1 and g = 0 it is the weighted smoothing of LIME's sped-up solver and of the
 relative-total-variation smoothing that BIMEF borrows; with small μ and target gradients g
 it is the screened Poisson integration of a gradient-domain method.  No library ships this
-exact operator, so it is assembled here with scipy.sparse and solved by SuperLU.
+exact operator, so it is assembled here with scipy.sparse and solved by SuperLU; with unit
+weights and a constant μ, :func:`screened_poisson` solves it exactly by the DCT instead.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import spsolve
+from scipy.fft import dctn, idctn
+from scipy.sparse.linalg import splu
 
 
 def _difference(n: int) -> sp.csr_matrix:
@@ -57,4 +59,29 @@ def solve(b: np.ndarray, wx: np.ndarray, wy: np.ndarray, lam: float, *,
         rhs = rhs + lam * (dy.T @ (np.ravel(wy) * np.ravel(gy)))
     if n == 1:
         return (rhs / a.diagonal()).reshape(h, w)
-    return spsolve(a.tocsc(), rhs).reshape(h, w)
+    # the matrix is symmetric positive definite: a minimum-degree ordering of AᵀA + A
+    # roughly halves SuperLU's fill-in compared with the default COLAMD
+    lu = splu(a.tocsc(), permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+    return lu.solve(rhs).reshape(h, w)
+
+
+def divergence(gx: np.ndarray, gy: np.ndarray) -> np.ndarray:
+    """``D_xᵀ g_x + D_yᵀ g_y`` (minus the divergence) for the forward differences above."""
+    out = np.zeros_like(gx)
+    out[:, :-1] -= gx[:, :-1]
+    out[:, 1:] += gx[:, :-1]
+    out[:-1, :] -= gy[:-1, :]
+    out[1:, :] += gy[:-1, :]
+    return out
+
+
+def screened_poisson(rhs: np.ndarray, c: float) -> np.ndarray:
+    """Solve ``(D_xᵀ D_x + D_yᵀ D_y + c) x = rhs`` exactly with the DCT-II.
+
+    With unit weights DᵀD is the Neumann Laplacian, which the DCT-II diagonalises with
+    eigenvalues ``(2 − 2 cos(π k / W)) + (2 − 2 cos(π l / H))``; O(N log N) at any size.
+    """
+    h, w = rhs.shape
+    eig = (2 - 2 * np.cos(np.pi * np.arange(h) / h))[:, None] + \
+          (2 - 2 * np.cos(np.pi * np.arange(w) / w))[None, :]
+    return idctn(dctn(rhs, norm="ortho") / (eig + c), norm="ortho")

@@ -7,7 +7,7 @@ import numpy as np
 
 from loomgraph import Layer, LayerParams, Port, param
 
-from ._weighted_smoothing import gradients, solve
+from ._weighted_smoothing import divergence, gradients, screened_poisson
 
 
 def gradient_gain(luminance: np.ndarray, gamma: float, sigma: float, max_gain: float,
@@ -19,27 +19,29 @@ def gradient_gain(luminance: np.ndarray, gamma: float, sigma: float, max_gain: f
 
 
 def integrate_in_range(base: np.ndarray, gx: np.ndarray, gy: np.ndarray, anchor: float,
-                       low: float, high: float, rounds: int) -> np.ndarray:
+                       low: float, high: float, iterations: int, rho: float = 1.0,
+                       tol: float = 1e-4) -> np.ndarray:
     """Screened Poisson integration ``min ‖∇O − g‖² + anchor ‖O − base‖²`` under the
-    intensity-range constraint ``low ≤ O ≤ high`` (active set: pixels that leave the range are
-    pinned to the violated bound and the system is solved again)."""
-    ones = np.ones_like(base)
-    mu = np.full_like(base, anchor)
-    target = base.copy()
-    out = solve(target, ones, ones, 1.0, mu=mu, gx=gx, gy=gy)
-    pin = 1e6
-    for _ in range(rounds):
-        above, below = out > high + 1e-9, out < low - 1e-9
-        if not (above.any() or below.any()):
+    intensity-range constraint ``low ≤ O ≤ high``, by ADMM (split O = Z, Z in the box):
+    ``(DᵀD + anchor + ρ) O = Dᵀg + anchor·base + ρ (Z − U)`` (a DCT solve),
+    ``Z = clip(O + U, low, high)``, ``U ← U + O − Z``, until ``max |O − Z| < tol``."""
+    fixed = divergence(gx, gy) + anchor * base
+    out = screened_poisson(fixed, anchor)
+    if iterations == 0 or (out.min() >= low and out.max() <= high):
+        return np.clip(out, low, high)
+    z = np.clip(out, low, high)
+    u = np.zeros_like(out)
+    for _ in range(iterations):
+        out = screened_poisson(fixed + rho * (z - u), anchor + rho)
+        z = np.clip(out + u, low, high)
+        u += out - z
+        if np.abs(out - z).max() < tol:
             break
-        mu = np.where(above | below, pin, mu)
-        target = np.where(above, high, np.where(below, low, target))
-        out = solve(target, ones, ones, 1.0, mu=mu, gx=gx, gy=gy)
-    return np.clip(out, low, high)
+    return z
 
 
 def tanaka_enhance(rgb: np.ndarray, *, gamma: float, sigma: float, max_gain: float,
-                   anchor: float, rounds: int) -> np.ndarray:
+                   anchor: float, iterations: int) -> np.ndarray:
     """Enhance a 0..255 RGB image; returns float32 RGB 0..255."""
     image = np.clip(np.rint(rgb), 0, 255).astype(np.uint8)
     ycc = cv2.cvtColor(image, cv2.COLOR_RGB2YCrCb).astype(np.float64)
@@ -47,15 +49,16 @@ def tanaka_enhance(rgb: np.ndarray, *, gamma: float, sigma: float, max_gain: flo
     gain = gradient_gain(y, gamma, sigma, max_gain, floor=1.0 / 255.0)
     gx, gy = gradients(y)
     # amplified gradients of the dark regions; the base (brightness level) is the tone curve
-    out = integrate_in_range(np.power(y, gamma), gain * gx, gain * gy, anchor, 0.0, 1.0, rounds)
+    out = integrate_in_range(np.power(y, gamma), gain * gx, gain * gy, anchor, 0.0, 1.0,
+                             iterations)
     ycc[..., 0] = out * 255.0
     result = cv2.cvtColor(np.clip(np.rint(ycc), 0, 255).astype(np.uint8), cv2.COLOR_YCrCb2RGB)
     return result.astype(np.float32)
 
 
-def tanaka_kernel(rgb, enhanced, gamma, sigma, max_gain, anchor, rounds):
+def tanaka_kernel(rgb, enhanced, gamma, sigma, max_gain, anchor, iterations):
     enhanced[...] = tanaka_enhance(rgb, gamma=gamma, sigma=sigma, max_gain=max_gain,
-                                   anchor=anchor, rounds=rounds)
+                                   anchor=anchor, iterations=iterations)
 
 
 class Tanaka(Layer):
@@ -67,9 +70,9 @@ class Tanaka(Layer):
     the tone curve ``Y^γ`` at the local (Gaussian σ) luminance relative to white,
     ``G = max(Ȳ, 1/255)^(γ−1)``, capped at ``max_gain`` **[choice: the paper gives no
     closed form that could be checked here]**.  The output is integrated from these gradients
-    by a screened Poisson solve, ``min ‖∇O − g‖² + anchor · ‖O − Y^γ‖²`` (scipy.sparse),
-    under the intensity-range constraint ``0 ≤ O ≤ 1`` (Shibata et al. 2016), enforced by an
-    active set.  The weak anchor fixes the brightness level that gradients alone leave free.
+    by a screened Poisson solve, ``min ‖∇O − g‖² + anchor · ‖O − Y^γ‖²`` (DCT, scipy.fft),
+    under the intensity-range constraint ``0 ≤ O ≤ 1`` (Shibata et al. 2016), enforced by
+    ADMM.  The weak anchor fixes the brightness level that gradients alone leave free.
     A library-calling (plain Python) kernel.
     """
 
@@ -85,11 +88,12 @@ class Tanaka(Layer):
         max_gain: float = param(4.0, ge=1, choice=True, doc="largest gradient gain [choice: 4]")
         anchor: float = param(0.05, gt=0, choice=True,
                               doc="weight of the tone-curve anchor [choice: 0.05]")
-        rounds: int = param(3, ge=0, le=50, doc="active-set rounds of the range constraint")
+        iterations: int = param(100, ge=0, le=10000,
+                                doc="most ADMM iterations of the range constraint")
 
     @staticmethod
     def constants(params, context):
         return (float(params.gamma), float(params.sigma), float(params.max_gain),
-                float(params.anchor), int(params.rounds))
+                float(params.anchor), int(params.iterations))
 
     kernel = staticmethod(tanaka_kernel)

@@ -16,7 +16,7 @@ inputs:
 nodes:
   enhance:                  # Tanaka's
     layer: tanaka
-    params: {gamma: 0.5, sigma: 3.0, max_gain: 4.0, anchor: 0.05, rounds: 3}
+    params: {gamma: 0.5, sigma: 3.0, max_gain: 4.0, anchor: 0.05, iterations: 100}
     inputs:
       rgb: rgb
   grey:                     # the enhanced frame's luma

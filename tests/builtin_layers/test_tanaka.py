@@ -17,7 +17,7 @@ def test_integration_respects_the_intensity_range():
     base = np.full((6, 7), 0.9)
     gx = np.zeros((6, 7))
     gx[:, :-1] = 0.3                             # gradients that would climb far above 1
-    out = integrate_in_range(base, gx, np.zeros((6, 7)), 0.05, 0.0, 1.0, 5)
+    out = integrate_in_range(base, gx, np.zeros((6, 7)), 0.05, 0.0, 1.0, 500)
     assert out.min() >= 0.0 and out.max() <= 1.0
     assert np.all(np.diff(out, axis=1) >= -1e-9)  # the gradient's direction survives
 
