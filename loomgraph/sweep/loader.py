@@ -50,8 +50,9 @@ class Sweep:
             "thesis": self.spec.thesis, "metrics": list(self.spec.metrics),
             "run": self.spec.run.model_dump(mode="json"),
             "models": {name: {"graph": self.base_files[name], "edits": self.edits[name],
-                              "description": self.spec.models[name].description}
-                       for name in self.models},
+                              "description": self.spec.models[name].description,
+                              "spiking_threshold": _spiking_threshold(graph)}
+                       for name, graph in self.models.items()},
             "points": [{"label": p.label, "overrides": p.values, "block": p.block,
                         "models": list(p.models) if p.models else None} for p in self.points],
             "datasets": {name: [{"label": i.label, "params": i.params, "collision": i.collision,
@@ -60,6 +61,14 @@ class Sweep:
             "tuning": self.spec.tuning.model_dump(mode="json") if self.spec.tuning else None,
             "tasks": [describe(t) for t in self.tasks],
         }
+
+
+def _spiking_threshold(graph: Graph) -> float | None:
+    """T_s of the graph's spiking node (B5), for drawing it beside the NMP curves."""
+    for node in graph.nodes.values():
+        if node.layer.name == "spiking" and hasattr(node.params, "threshold"):
+            return float(node.params.threshold)
+    return None
 
 
 def _model_at(model: type[BaseModel], loc: Loc) -> type[BaseModel] | None:

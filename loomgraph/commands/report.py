@@ -1,0 +1,17 @@
+"""``loomgraph report DIR``: a self-contained HTML report of a sweep folder."""
+
+from __future__ import annotations
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("report", help="write a self-contained HTML report of a sweep folder")
+    p.add_argument("folder", help="the --out folder of `loomgraph sweep`")
+    p.add_argument("--out", help="the HTML file (default: FOLDER/report.html)")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..report import build_report
+    path = build_report(args.folder, args.out)
+    print(f"report: {path}")
+    return 0
