@@ -105,3 +105,54 @@ def thesis_note(fig, text: str) -> None:
 
 def frame_text(frame: int | None) -> str:
     return "–" if frame is None else str(frame)
+
+
+# --------------------------------------------------------------------------- chapter 5 data
+
+#: the light levels of Table 5.2: peak grey level of the darkened sequence
+LEVELS = {"dim": (102.0, 51.0), "very dim": (25.0, 12.0)}
+#: the camera records 1 photo-electron per grey level (photons at the peak = the peak)
+ELECTRONS_PER_LEVEL = 1.0
+OBJECTS = {"black": {}, "textured": {"object_texture": "astronaut"}}
+SEQUENCE_FRAMES = 160
+
+
+def normal_sequence(motion: str, obj: str, size, frames: int = SEQUENCE_FRAMES) -> np.ndarray:
+    """The normal-light sequence (Fig. 5.12, first row group): a disk on a white background,
+    looming or translating left to right, ``frames`` frames at 120 fps."""
+    from ..stimuli import generate
+    params = dict(OBJECTS[obj])
+    lead = 5
+    if motion == "looming":
+        params.update(approach_frames=frames - lead, leading_frames=lead)
+    else:
+        distance = size[1] + 20.0                     # just outside edge to just outside edge
+        params.update(speed=distance / (frames - lead - 1) * FPS * (1 - 1e-9),
+                      leading_frames=lead)
+    return generate(motion, params, size=size, fps=FPS)
+
+
+def table5_2_sequences(options):
+    """The sixteen dim / very dim sequences of Table 5.2 (two in a quick run).
+
+    Yields ``(name, level, dim_frames, normal_frames)``: translating and looming, black and
+    textured disks, each at two dim and two very dim peaks (gamma darkening, thesis 5.2.4),
+    recorded by the camera model with one photo-electron per grey level.
+    """
+    from ..stimuli.camera import darken_and_record
+    sz = size(options)
+    frames = 48 if options.quick else SEQUENCE_FRAMES
+    combos = [(m, o) for m in ("translating", "looming") for o in OBJECTS]
+    if options.quick:
+        combos = [("translating", "black"), ("looming", "black")]
+    seed = 0
+    for motion, obj in combos:
+        normal = normal_sequence(motion, obj, sz, frames)
+        for level, peaks in LEVELS.items():
+            for peak in (peaks[:1] if options.quick else peaks):
+                seed += 1
+                if options.quick and level == "dim":
+                    continue
+                dim = darken_and_record(normal, peak=peak, photons=peak * ELECTRONS_PER_LEVEL,
+                                        seed=seed)
+                yield f"{motion} {obj} disk, peak {peak:g}", level, dim, normal
