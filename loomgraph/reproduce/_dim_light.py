@@ -156,3 +156,43 @@ def table5_2_sequences(options):
                 dim = darken_and_record(normal, peak=peak, photons=peak * ELECTRONS_PER_LEVEL,
                                         seed=seed)
                 yield f"{motion} {obj} disk, peak {peak:g}", level, dim, normal
+
+
+# --------------------------------------------------------------------------- chapter 6 data
+
+#: thesis label → graph stem of the chapter-6 comparison
+CH6_MODELS = {"Proposed (dim-light LGMD1)": "dim_light_lgmd", "Rind & Bramwell": "rind_bramwell",
+              "Yue & Rind": "yue_rind_2006"}
+CH6_FRAMES = 200
+
+
+def chapter6_stimuli(options):
+    """Dim looming and translating black disks, 200 frames at 120 fps (the thesis' clips are
+    200 frames with the collision after the last one), on a uniform and on a textured (brick)
+    background, dim (peak 51) and very dim (peak 25), camera: 1 photo-electron per grey level.
+
+    Yields ``(motion, background, level, frames)``.
+    """
+    from ..stimuli import generate
+    from ..stimuli.camera import darken_and_record
+    sz = size(options)
+    frames = 60 if options.quick else CH6_FRAMES
+    lead = 5
+    backgrounds = {"uniform": {}, "brick": {"background_texture": "brick"}}
+    levels = {"dim": 51.0, "very dim": 25.0}
+    if options.quick:
+        backgrounds = {"brick": backgrounds["brick"]}
+        levels = {"very dim": 25.0}
+    seed = 100
+    for motion in ("looming", "translating"):
+        for bg, extra in backgrounds.items():
+            params = dict(extra, leading_frames=lead)
+            if motion == "looming":
+                params.update(approach_frames=frames - lead)
+            else:
+                params.update(speed=(sz[1] + 20.0) / (frames - lead - 1) * FPS * (1 - 1e-9))
+            normal = generate(motion, params, size=sz, fps=FPS)
+            for level, peak in levels.items():
+                seed += 1
+                yield motion, bg, level, darken_and_record(normal, peak=peak, photons=peak,
+                                                           seed=seed)

@@ -29,6 +29,16 @@ def dim_light(frames: np.ndarray, peak: float, gamma: float = 1.0) -> np.ndarray
     return np.ascontiguousarray(out, dtype=np.float32)
 
 
+def fade_light(frames: np.ndarray, start_peak: float = 255.0, end_peak: float = 12.0,
+               gamma: float = 1.0) -> np.ndarray:
+    """Dusk: darken frame t with the gamma curve to a peak that moves linearly from
+    ``start_peak`` (first frame) to ``end_peak`` (last frame) — a day clip fading into night."""
+    frames = np.asarray(frames, dtype=np.float32)
+    peaks = np.linspace(start_peak, end_peak, len(frames))
+    return np.ascontiguousarray(np.stack([dim_light(f, p, gamma) for f, p in zip(frames, peaks)]),
+                                dtype=np.float32)
+
+
 def _peak():
     return Field(
         102.0, gt=0, le=255,
