@@ -6,7 +6,7 @@ import pytest
 
 import loomgraph
 from loomgraph.stimuli import generate
-from loomgraph.stimuli.events import looming_event, translating_event
+from loomgraph.stimuli.events import translating_event
 
 from .conftest import GRAPHS
 

@@ -1,7 +1,5 @@
 """``loomgraph render DIR``: probes.npz as a PNG strip (Fig. 3.8), an MP4 or a GIF."""
 
-import io
-
 import av
 import numpy as np
 import pytest

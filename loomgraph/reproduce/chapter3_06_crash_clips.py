@@ -14,8 +14,8 @@ import numpy as np
 
 from ..crash import Outcome, load_clips, summarize_outcomes
 from ..media import open_source
-from . import Section, markdown_table, thesis_vs_measured
-from ._chapter3 import MODELS, figure, frame_text, png, run_model, thesis_note
+from . import Section, markdown_table
+from ._chapter3 import COLOURS, MODELS, figure, frame_text, png, run_model, thesis_note
 
 TITLE = "Real crash clips: D_R, F_A, accuracy and balanced accuracy per model"
 
@@ -31,10 +31,9 @@ def _clips(options):
 
 
 def _frames(clip, options):
-    """The clip decoded once (grey, native size); each model resizes it to its own size."""
+    """The clip decoded once at its native size; each model run resizes it to 96 × 128."""
     source = open_source(clip.path)
-    frames = np.stack(list(source)) if not isinstance(source, np.ndarray) else source
-    return frames, source.fps if hasattr(source, "fps") else 30.0
+    return np.stack(list(source)), source.fps or 30.0
 
 
 def run(options) -> Section:
@@ -47,7 +46,7 @@ def run(options) -> Section:
         row = {"clip": clip.name, "collision": int(clip.collision), "light": clip.light,
                "frames": len(frames), "repeated frames": _repeated_frames(frames)}
         for label in models:
-            result = run_model(label, frames, fps or 30.0, options)
+            result = run_model(label, frames, fps, options)
             outcome = Outcome(clip, result.frames, result.alarm_frame)
             outcomes[label].append(outcome)
             nmp = result.outputs["nmp"]
@@ -73,7 +72,6 @@ def run(options) -> Section:
     fig = figure(14, 2.0 * ((len(clips) + 3) // 4) + 0.8)
     axes = np.atleast_1d(fig.subplots((len(clips) + 3) // 4, min(4, len(clips)),
                                       squeeze=False)).ravel()
-    from ._chapter3 import COLOURS
     for ax, clip in zip(axes, clips):
         for label in models:
             nmp = curves[(clip.name, label)]
