@@ -74,13 +74,17 @@ def run(options) -> Section:
         "the light falls linearly from peak 255 to 12 (camera model, 1 photo-electron per grey "
         "level) while a black disk looms on a brick wall.",
         "",
+        "**Thesis (7.2 and 6.3, future work):** an adaptive shift between the day and night "
+        "modes of collision detection is proposed, not built or measured.",
+        "",
         f"**Measured:** the gate switched {len(switches)} time(s)"
         + (f", to night at frame {switches[0] + 1}" if len(switches) else "")
         + f"; alarm at frame {frame_text(r.alarm_frame)}.",
     ]
     if rows:
-        text += ["", "Crash clips (alarm frame and verdict per clip; c01 and nc15 are at night):",
-                 "", markdown_table(rows)]
+        text += ["", "Crash clips (alarm frame and verdict per clip; c01 and nc15 are at night; "
+                 "by mean luminance nc15, a lit street, stays in day mode):", "",
+                 markdown_table(rows)]
     text.append("![day/night switching](day_night_fade.png)")
     return Section("\n".join(text), tables={"day_night_crash_clips": rows} if rows else {},
                    figures={"day_night_fade": png(fig)})
