@@ -99,6 +99,18 @@ def test_d_layer_keeps_the_alarm_under_noise_where_g_and_neither_lose_it(models)
     assert alarm(models, "tpm_no_denoise", noisy) is None
 
 
+def test_with_one_noise_value_per_frame_tpm_alarms_at_every_level_and_g_does_not(models):
+    """Fig. 3.9 under the literal reading of eq. 3.31 ("rand generates a single uniformly
+    distributed random value": one value per frame, `noise_mode: frame`): the D layer keeps
+    TPM's alarm at every k = 0…50, while without G & D, and with G, the alarm is lost."""
+    for k in NOISE_LEVELS:
+        frames = generate("noisy_looming", {"k": k, "noise_mode": "frame"})
+        assert alarm(models, "tpm", frames) is not None, f"k = {k}"
+    frames = generate("noisy_looming", {"k": 50, "noise_mode": "frame"})
+    assert alarm(models, "tpm_no_denoise", frames) is None
+    assert alarm(models, "tpm_g", frames) is None
+
+
 # --------------------------------------------------------------------------- wide-field motion
 
 def test_tpm_suppresses_a_panning_background_at_100_px_s_100_fps(models):

@@ -23,6 +23,11 @@ VARIANTS = {"TPM without G & D": "tpm_no_denoise", "TPM-G (with G)": "tpm_g",
 SEEDS = (0, 1, 2)
 
 
+def noise_modes(quick: bool):
+    """[choice] of eq. 3.31: per-pixel noise, and one value per frame (the literal reading)."""
+    return ("pixel",) if quick else ("pixel", "frame")
+
+
 def levels(quick: bool):
     return (0, 50) if quick else (0, 10, 20, 30, 40, 50)
 
@@ -32,22 +37,33 @@ def run(options) -> Section:
     seeds = SEEDS[:1] if options.quick else SEEDS
     rows, curves, clean = [], {}, {}
     for label, stem in VARIANTS.items():
-        for k in ks:
-            alarms, nmps, c_min_frames = [], [], []
-            for seed in seeds:
-                frames = generate("noisy_looming", {"k": k}, size=size(options), fps=FPS, seed=seed)
-                result = run_model(stem, frames, FPS, options)
-                alarms.append(result.alarm_frame)
-                nmps.append(result.outputs["nmp"])
-                c_min = np.minimum(result.outputs["ss_on"], result.outputs["ss_off"])
-                c_min_frames.append(int(np.count_nonzero(c_min > 1)))
-            nmp = np.mean(nmps, axis=0)
-            clean.setdefault(label, nmp)
+        for mode in noise_modes(options.quick):
+            _noise_rows(label, stem, mode, ks, seeds, options, rows, curves, clean)
+    return _section(rows, curves, ks, seeds, options)
+
+
+def _noise_rows(label, stem, mode, ks, seeds, options, rows, curves, clean):
+    for k in ks:
+        alarms, nmps, c_min_frames = [], [], []
+        for seed in seeds:
+            frames = generate("noisy_looming", {"k": k, "noise_mode": mode}, size=size(options),
+                              fps=FPS, seed=seed)
+            result = run_model(stem, frames, FPS, options)
+            alarms.append(result.alarm_frame)
+            nmps.append(result.outputs["nmp"])
+            c_min = np.minimum(result.outputs["ss_on"], result.outputs["ss_off"])
+            c_min_frames.append(int(np.count_nonzero(c_min > 1)))
+        nmp = np.mean(nmps, axis=0)
+        clean.setdefault((label, mode), nmp)
+        if mode == "pixel":
             curves[(label, k)] = nmps[0]
-            rows.append({"variant": label, "k": k, "alarm_frame": frame_text(alarms[0]),
-                         f"alarms_of_{len(seeds)}_seeds": sum(a is not None for a in alarms),
-                         "NMP_deviation_from_k0": float(np.mean(np.abs(nmp - clean[label]))),
-                         "frames_with_C_min_above_1": float(np.mean(c_min_frames))})
+        rows.append({"variant": label, "noise": mode, "k": k, "alarm_frame": frame_text(alarms[0]),
+                     f"alarms_of_{len(seeds)}_seeds": sum(a is not None for a in alarms),
+                     "NMP_deviation_from_k0": float(np.mean(np.abs(nmp - clean[(label, mode)]))),
+                     "frames_with_C_min_above_1": float(np.mean(c_min_frames))})
+
+
+def _section(rows, curves, ks, seeds, options) -> Section:
 
     fig = figure(13, 3.8)
     axes = fig.subplots(1, len(VARIANTS), sharey=True)
@@ -67,11 +83,18 @@ def run(options) -> Section:
                      "across k = 0…50 (not so without G & D), and the D layer alarms earlier "
                      "than the G layer.")
 
-    by = {(r["variant"], r["k"]): r for r in rows}
-    d_alarms = [by[("TPM (with D)", k)]["alarm_frame"] for k in ks]
-    g_alarms = [by[("TPM-G (with G)", k)]["alarm_frame"] for k in ks]
+    by = {(r["variant"], r["noise"], r["k"]): r for r in rows}
+    d_alarms = [by[("TPM (with D)", "pixel", k)]["alarm_frame"] for k in ks]
+    g_alarms = [by[("TPM-G (with G)", "pixel", k)]["alarm_frame"] for k in ks]
     d_ks = [str(k) for k, a in zip(ks, d_alarms) if a != "–"]
     g_ks = [str(k) for k, a in zip(ks, g_alarms) if a != "–"]
+    frame_text_line = ""
+    if not options.quick:
+        per_frame = {label: [by[(label, "frame", k)]["alarm_frame"] for k in ks] for label in VARIANTS}
+        frame_text_line = (
+            "With the literal reading of eq. 3.31 — one random value per frame, a global flicker "
+            "(`noise_mode: frame`) — the alarm frames for k = " + ", ".join(map(str, ks)) + " are: "
+            + "; ".join(f"{label}: {', '.join(a)}" for label, a in per_frame.items()) + ".")
     text = [
         f"Noisy looming disk (`stimulus:noisy_looming`, background 191, disk 1 → 40 px in 1 s, "
         f"30 fps, {size(options)[0]} × {size(options)[1]} px), seed 0"
@@ -86,7 +109,10 @@ def run(options) -> Section:
         "",
         f"**Measured:** TPM with D alarms at k = {', '.join(d_ks) or 'none'} (alarm frames "
         f"{', '.join(d_alarms)} for k = {', '.join(map(str, ks))}); TPM-G alarms at k = "
-        f"{', '.join(g_ks) or 'none'} (alarm frames {', '.join(g_alarms)}).",
+        f"{', '.join(g_ks) or 'none'} (alarm frames {', '.join(g_alarms)}), with noise drawn "
+        "independently per pixel and frame (`noise_mode: pixel`).",
+        "",
+        frame_text_line,
         "",
         "Why TPM loses the alarm at higher k: the D layer normalises each channel by its own "
         "maximum (eq. 3.9–3.10), so in the channel the dark disk does not excite (ON) the "

@@ -428,3 +428,17 @@ def test_bad_common_options(kwargs, pattern):
 def test_huge_stimulus_refused():
     with pytest.raises(InputError, match="GiB"):
         generate("grating", {"frames": 1_000_000}, size=(1000, 1000))
+
+
+def test_noise_modes_of_eq_3_31():
+    from loomgraph.stimuli import add_uniform_noise
+    base = np.full((4, 6, 8), 100.0, np.float32)
+    per_frame = add_uniform_noise(base, 20, seed=1, mode="frame")
+    assert np.all(per_frame == per_frame[:, :1, :1])            # one value per frame
+    assert len(np.unique(per_frame[:, 0, 0])) == 4
+    static = add_uniform_noise(base, 20, seed=1, mode="static")
+    assert np.all(static == static[:1])                          # fixed over time
+    pixel = add_uniform_noise(base, 20, seed=1, mode="pixel")
+    assert len(np.unique(pixel)) > 100
+    with pytest.raises(ValueError):
+        add_uniform_noise(base, 20, mode="pixels")
