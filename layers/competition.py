@@ -7,17 +7,13 @@ from typing import Literal
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.layer import RowPass
+
+from ._stencil import row_sum
 
 
 @njit(cache=True, nogil=True)
-def competition_kernel(on, off, mp, ss_on, ss_off, compete, c_min_floor):
-    total_on = 0.0
-    total_off = 0.0
-    h, w = on.shape
-    for y in range(h):
-        for x in range(w):
-            total_on += on[y, x]
-            total_off += off[y, x]
+def _compete(total_on, total_off, mp, ss_on, ss_off, compete, c_min_floor):
     ss_on[0] = total_on
     ss_off[0] = total_off
     if not compete:
@@ -29,6 +25,34 @@ def competition_kernel(on, off, mp, ss_on, ss_off, compete, c_min_floor):
         mp[0] = c_max - c_min
     else:
         mp[0] = c_max / c_min - 1.0
+
+
+@njit(cache=True, nogil=True)
+def competition_kernel(on, off, mp, ss_on, ss_off, compete, c_min_floor):
+    # Σ over the frame in float64: each row summed (_stencil.row_sum), the rows in order.
+    total_on = 0.0
+    total_off = 0.0
+    for y in range(on.shape[0]):
+        total_on += row_sum(on[y])
+        total_off += row_sum(off[y])
+    _compete(total_on, total_off, mp, ss_on, ss_off, compete, c_min_floor)
+
+
+@njit(cache=True, nogil=True)
+def competition_rows(y0, y1, part, on, off, mp, ss_on, ss_off, compete, c_min_floor):
+    for y in range(y0, y1):
+        part[y, 0] = row_sum(on[y])
+        part[y, 1] = row_sum(off[y])
+
+
+@njit(cache=True, nogil=True)
+def competition_finish(part, on, off, mp, ss_on, ss_off, compete, c_min_floor):
+    total_on = 0.0
+    total_off = 0.0
+    for y in range(part.shape[0] - 1):
+        total_on += part[y, 0]
+        total_off += part[y, 1]
+    _compete(total_on, total_off, mp, ss_on, ss_off, compete, c_min_floor)
 
 
 class Competition(Layer):
@@ -56,3 +80,5 @@ class Competition(Layer):
         return (params.mode == "competition", float(params.c_min_floor))
 
     kernel = competition_kernel
+    rows = (RowPass(competition_rows, finish=competition_finish),)
+    row_partials = 2

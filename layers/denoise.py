@@ -6,8 +6,9 @@ import numpy as np
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.layer import RowPass
 
-from ._stencil import MEAN9, correlate3x3
+from ._stencil import MEAN9, correlate3x3, correlate3x3_rows, row_max
 
 
 @njit(cache=True, nogil=True)
@@ -25,6 +26,38 @@ def denoise_kernel(e, d, weights, delta_c, t_c):
         for x in range(w):
             v = a[y, x] * scale * e[y, x]
             d[y, x] = v if v >= t_c else np.float32(0.0)
+
+
+# The row form: pass 1 leaves A in d and each row's max in part[y, 0]; the
+# finish takes max A over the rows; pass 2 turns A into D in place.
+
+@njit(cache=True, nogil=True)
+def denoise_average_rows(y0, y1, part, e, d, weights, delta_c, t_c):
+    correlate3x3_rows(e, weights, d, y0, y1)
+    for y in range(y0, y1):
+        part[y, 0] = row_max(d[y])
+
+
+@njit(cache=True, nogil=True)
+def denoise_peak(part, e, d, weights, delta_c, t_c):
+    h = part.shape[0] - 1
+    peak = np.float32(-np.inf)
+    for y in range(h):
+        if part[y, 0] > peak:
+            peak = np.float32(part[y, 0])
+    part[h, 0] = peak
+
+
+@njit(cache=True, nogil=True)
+def denoise_pass_rows(y0, y1, part, e, d, weights, delta_c, t_c):
+    peak = np.float32(part[part.shape[0] - 1, 0])
+    scale = np.float32(1.0) / (np.float32(delta_c) + peak)
+    w = e.shape[1]
+    for y in range(y0, y1):
+        a, src = d[y], e[y]
+        for x in range(w):
+            v = a[x] * scale * src[x]
+            a[x] = v if v >= t_c else np.float32(0.0)
 
 
 class Denoise(Layer):
@@ -48,3 +81,6 @@ class Denoise(Layer):
         return (MEAN9, np.float32(params.delta_c), np.float32(params.t_c))
 
     kernel = denoise_kernel
+    rows = (RowPass(denoise_average_rows, finish=denoise_peak, reach={"e": 1}),
+            RowPass(denoise_pass_rows))
+    row_partials = 1

@@ -5,15 +5,32 @@ from __future__ import annotations
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.layer import RowPass
+
+from ._stencil import row_abs_sum
 
 
 @njit(cache=True, nogil=True)
 def ffi_kernel(p, ffi, inhibit, n_cell, threshold, enabled):
+    # Σ |P| in float64: each row summed (_stencil.row_abs_sum), the rows in order.
     total = 0.0
-    h, w = p.shape
-    for y in range(h):
-        for x in range(w):
-            total += abs(p[y, x])
+    for y in range(p.shape[0]):
+        total += row_abs_sum(p[y])
+    ffi[0] = total / n_cell
+    inhibit[0] = enabled and ffi[0] > threshold
+
+
+@njit(cache=True, nogil=True)
+def ffi_rows(y0, y1, part, p, ffi, inhibit, n_cell, threshold, enabled):
+    for y in range(y0, y1):
+        part[y, 0] = row_abs_sum(p[y])
+
+
+@njit(cache=True, nogil=True)
+def ffi_finish(part, p, ffi, inhibit, n_cell, threshold, enabled):
+    total = 0.0
+    for y in range(part.shape[0] - 1):
+        total += part[y, 0]
     ffi[0] = total / n_cell
     inhibit[0] = enabled and ffi[0] > threshold
 
@@ -41,3 +58,5 @@ class FeedForwardInhibition(Layer):
         return (float(context.n_cell), float(params.threshold), bool(params.enabled))
 
     kernel = ffi_kernel
+    rows = (RowPass(ffi_rows, finish=ffi_finish),)
+    row_partials = 1

@@ -7,13 +7,19 @@ from typing import Literal
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.layer import RowPass
 
-from ._stencil import KERNELS, correlate3x3
+from ._stencil import KERNELS, correlate3x3, correlate3x3_rows
 
 
 @njit(cache=True, nogil=True)
 def lateral_inhibition_kernel(x, li, weights):
     correlate3x3(x, weights, li)
+
+
+@njit(cache=True, nogil=True)
+def lateral_inhibition_rows(y0, y1, part, x, li, weights):
+    correlate3x3_rows(x, weights, li, y0, y1)
 
 
 class LateralInhibition(Layer):
@@ -37,3 +43,4 @@ class LateralInhibition(Layer):
         return (KERNELS[params.weights],)
 
     kernel = lateral_inhibition_kernel
+    rows = (RowPass(lateral_inhibition_rows, reach={"x": 1}),)

@@ -8,6 +8,7 @@ import numpy as np
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.layer import RowPass
 
 
 @njit(cache=True, nogil=True)
@@ -17,6 +18,26 @@ def log_compression_kernel(s, out, lam):
         for x in range(w):
             v = s[y, x]
             out[y, x] = lam * math.log10(np.float32(1.0) + v) if v > 0 else np.float32(0.0)
+
+
+@njit(cache=True, nogil=True)
+def log_compression_rows(y0, y1, part, s, out, lam):
+    # S is mostly zero: count the positive cells (a vectorised pass), clear the
+    # row, and take the logarithm only where S > 0 — the kernel's expression.
+    w = s.shape[1]
+    zero = np.float32(0.0)
+    for y in range(y0, y1):
+        src, dst = s[y], out[y]
+        hits = 0
+        for x in range(w):
+            hits += src[x] > 0
+        for x in range(w):
+            dst[x] = zero
+        if hits:
+            for x in range(w):
+                v = src[x]
+                if v > 0:
+                    dst[x] = lam * math.log10(np.float32(1.0) + v)
 
 
 class LogCompression(Layer):
@@ -39,3 +60,4 @@ class LogCompression(Layer):
         return (np.float32(params.lam),)
 
     kernel = log_compression_kernel
+    rows = (RowPass(log_compression_rows),)

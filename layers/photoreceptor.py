@@ -6,6 +6,7 @@ import numpy as np
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.layer import RowPass
 
 
 @njit(cache=True, nogil=True)
@@ -18,6 +19,43 @@ def photoreceptor_kernel(luminance, p, t, weights):
             for k in range(n):
                 acc += weights[k] * (luminance[k, y, x] - luminance[k + 1, y, x])
             p[y, x] = acc
+
+
+@njit(cache=True, nogil=True)
+def photoreceptor_rows(y0, y1, part, luminance, p, t, weights):
+    # The same float32 sum as the kernel, 0 + term 0 + term 1 + …, with x
+    # innermost so that it vectorises; n = 1..3 are written out.
+    n = min(weights.shape[0], t)
+    w = p.shape[1]
+    zero = np.float32(0.0)
+    for y in range(y0, y1):
+        row = p[y]
+        if n == 0:
+            for x in range(w):
+                row[x] = zero
+            continue
+        l0, l1 = luminance[0, y], luminance[1, y]
+        w0 = weights[0]
+        if n == 1:
+            for x in range(w):
+                row[x] = zero + w0 * (l0[x] - l1[x])
+            continue
+        l2 = luminance[2, y]
+        w1 = weights[1]
+        if n == 2:
+            for x in range(w):
+                row[x] = (zero + w0 * (l0[x] - l1[x])) + w1 * (l1[x] - l2[x])
+            continue
+        l3 = luminance[3, y]
+        w2 = weights[2]
+        for x in range(w):
+            row[x] = ((zero + w0 * (l0[x] - l1[x])) + w1 * (l1[x] - l2[x])) + w2 * (l2[x] - l3[x])
+        for k in range(3, n):
+            wk = weights[k]
+            now = luminance[k, y]
+            before = luminance[k + 1, y]
+            for x in range(w):
+                row[x] += wk * (now[x] - before[x])
 
 
 class Photoreceptor(Layer):
@@ -46,3 +84,4 @@ class Photoreceptor(Layer):
         return ((weights / weights.sum()).astype(np.float32),)
 
     kernel = photoreceptor_kernel
+    rows = (RowPass(photoreceptor_rows),)

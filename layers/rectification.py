@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port
+from loomgraph.layer import RowPass
 
 
 @njit(cache=True, nogil=True)
@@ -21,6 +23,17 @@ def on_off_kernel(p, on, off):
                 off[y, x] = -v
 
 
+@njit(cache=True, nogil=True)
+def on_off_rows(y0, y1, part, p, on, off):
+    w = p.shape[1]
+    for y in range(y0, y1):
+        src, a, b = p[y], on[y], off[y]
+        for x in range(w):
+            v = src[x]
+            a[x] = v if v > 0 else np.float32(0.0)
+            b[x] = np.float32(0.0) if v > 0 else -v
+
+
 class OnOff(Layer):
     """A1 ON/OFF rectification (thesis eq. 3.4–3.5).
 
@@ -33,3 +46,4 @@ class OnOff(Layer):
     outputs = {"on": Port("frame", "ON channel [P]+"), "off": Port("frame", "OFF channel [−P]+")}
     Params = LayerParams
     kernel = on_off_kernel
+    rows = (RowPass(on_off_rows),)

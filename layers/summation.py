@@ -6,6 +6,7 @@ import numpy as np
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.layer import RowPass
 
 
 @njit(cache=True, nogil=True)
@@ -17,6 +18,20 @@ def summation_kernel(e, li, s, w_i, rectify):
             if rectify and v < 0:
                 v = np.float32(0.0)
             s[y, x] = v
+
+
+@njit(cache=True, nogil=True)
+def summation_rows(y0, y1, part, e, li, s, w_i, rectify):
+    w = e.shape[1]
+    for y in range(y0, y1):
+        a, b, out = e[y], li[y], s[y]
+        if rectify:
+            for x in range(w):
+                v = a[x] - w_i * b[x]
+                out[x] = np.float32(0.0) if v < 0 else v
+        else:
+            for x in range(w):
+                out[x] = a[x] - w_i * b[x]
 
 
 class Summation(Layer):
@@ -41,3 +56,4 @@ class Summation(Layer):
         return (np.float32(params.w_i), bool(params.rectify))
 
     kernel = summation_kernel
+    rows = (RowPass(summation_rows),)

@@ -16,7 +16,7 @@ from .plan import Arg, Plan
 
 def _view(arg: Arg, heads: np.ndarray):
     buf = arg.buffer
-    h = heads[buf.index] + arg.delay
+    h = buf.slot(heads[buf.index], arg.delay)
     if arg.window is None:
         return buf.data[h]
     return buf.data[h:h + arg.window]
@@ -33,7 +33,7 @@ def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True
     for i in range(n):
         t = t0 + i
         for buf in plan.buffers:
-            if buf.mirrored:
+            if buf.ring:
                 heads[buf.index] = (heads[buf.index] - 1) % buf.depth
         for buf, chunk in zip(plan.inputs, chunks):
             h = heads[buf.index]
@@ -55,5 +55,5 @@ def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True
                     h = heads[buf.index]
                     buf.data[h + buf.depth] = buf.data[h]
         for name, (buf, delay) in plan.records.items():
-            records[name][i] = buf.data[heads[buf.index] + delay]
+            records[name][i] = buf.data[buf.slot(heads[buf.index], delay)]
     return records

@@ -25,12 +25,20 @@ executors do the work.  It declares
 
 A kernel may also be a plain Python function (for example one that calls
 OpenCV); such a graph runs on the step-by-step executor.
+
+Optionally a layer also declares a *row form*, ``rows``: one or more
+:class:`RowPass` es that compute the same outputs a band of rows at a time.
+The compiled executor then fuses consecutive row passes of different layers
+into one loop over row bands (so a band stays in cache from one stage to the
+next) and runs the bands in parallel on large frames.  ``kernel`` stays the
+reference: the step-by-step executors call it, and the row form must give the
+same numbers bit for bit (:func:`loomgraph.fusion.check_row_form`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any, ClassVar
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Mapping
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
@@ -53,6 +61,35 @@ def param(default: Any, *, unit: str = "", doc: str = "", choice: bool = False, 
     """
     extra = {"unit": unit, "choice": choice}
     return Field(default, description=doc, json_schema_extra=extra, **bounds)
+
+
+@dataclass(frozen=True)
+class RowPass:
+    """One pass of a layer's row form over the rows of a frame.
+
+    ``kernel(y0, y1, part, *inputs, *outputs, *state, [t,] *constants)`` computes
+    rows ``y0 <= y < y1`` of the layer's frame outputs (H × … ports); it may
+    keep an intermediate in an output that a later pass overwrites.  ``part``
+    is a float64 array of shape ``(H + 1, Layer.row_partials)``: a pass may
+    write per-row partial results into ``part[y]`` for its own rows only (so
+    that bands can run in parallel).
+
+    ``finish(part, *inputs, *outputs, *state, [t,] *constants)``, if given, runs
+    once after every row of the pass is done.  It combines ``part[0:H]`` **in
+    row order** (so the result does not depend on how rows were split into
+    bands), writes the scalar and flag outputs, and may leave values in
+    ``part[H]`` for a later pass.  Scalar and flag outputs are written only by a
+    finish.
+
+    ``reach`` maps an input port to how many rows above and below row y the
+    pass reads of its *current* value (1 for a 3×3 stencil; default 0, a
+    pointwise read).  Inputs read through a delay edge or a window of past
+    frames are complete before the frame starts and need no entry.
+    """
+
+    kernel: Any
+    finish: Any = None
+    reach: Mapping[str, int] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -88,6 +125,8 @@ class Layer:
     state: ClassVar[tuple[str, ...]] = ()
     uses_frame_index: ClassVar[bool] = False
     kernel: ClassVar[Any] = None
+    rows: ClassVar[tuple[RowPass, ...]] = ()   # optional row form (see RowPass)
+    row_partials: ClassVar[int] = 0            # columns of the row form's `part` array
 
     @staticmethod
     def constants(params: LayerParams, context: Context) -> tuple:
@@ -117,6 +156,13 @@ class Layer:
     def thresholds(cls, params: LayerParams) -> dict[str, float]:
         """Thresholds applied to input ports, for plots: ``{input_port: value}``."""
         return {}
+
+    @classmethod
+    def has_row_form(cls) -> bool:
+        """True if the layer declares a row form whose passes are Numba dispatchers."""
+        return bool(cls.rows) and all(
+            hasattr(p.kernel, "py_func") and (p.finish is None or hasattr(p.finish, "py_func"))
+            for p in cls.rows)
 
     @classmethod
     def is_jitted(cls) -> bool:

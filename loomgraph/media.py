@@ -88,6 +88,10 @@ class FrameSource:
     fps: float | None
     n_frames: int | None
     opener: Callable[[], Iterable[np.ndarray]] = field(repr=False, compare=False)
+    array: np.ndarray | None = field(default=None, repr=False, compare=False)
+    """The (T, H, W[, 3]) array behind the frames, when there is one (arrays,
+    ``.npy`` files, stimuli): :func:`preprocess_blocks` then converts whole
+    blocks of frames at a time."""
 
     def __iter__(self) -> Iterator[np.ndarray]:
         """Yield the raw frames from the start of the input."""
@@ -311,7 +315,7 @@ def _array_source(array: np.ndarray, name: str) -> FrameSource:
         for index in range(array.shape[0]):
             yield array[index]
 
-    return FrameSource(name, None, int(array.shape[0]), frames)
+    return FrameSource(name, None, int(array.shape[0]), frames, array=array)
 
 
 def _npy_source(path: Path) -> FrameSource:
@@ -542,3 +546,74 @@ def _preprocess(frames: Iterable[np.ndarray], target: tuple[int, int] | None, mo
         yield np.ascontiguousarray(image, dtype=np.float32)
     if count == 0:
         raise InputError(f"{source_name} contains no frames; give an input with at least one frame")
+
+
+def preprocess_blocks(array: np.ndarray, *, size: tuple[int, int] | None, colour: str = "grey",
+                      source_name: str = "input", block: int = 256) -> Iterator[np.ndarray]:
+    """:func:`preprocess` for a whole array of frames, a block of frames at a time.
+
+    ``array`` is shaped ``(T, H, W)`` or ``(T, H, W, 3)``.  Yields C-contiguous
+    float32 arrays of up to ``block`` frames, with exactly the values (and the
+    errors and warnings) that :func:`preprocess` gives frame by frame.  Checks
+    and conversions run once per block, and a float32 array that needs no
+    conversion is passed on as views, without a copy; do not write into the
+    yielded blocks.
+    """
+    mode = _COLOURS.get(colour.lower() if isinstance(colour, str) else colour)
+    if mode is None:
+        raise InputError(f"unknown colour mode {colour!r}; use 'grey' or 'rgb'")
+    target = _check_size(size)
+    if not isinstance(array, np.ndarray) or array.ndim not in (3, 4) or \
+            (array.ndim == 4 and array.shape[3] != 3) or array.shape[0] == 0 or \
+            array.shape[1] == 0 or array.shape[2] == 0 or not (
+                array.dtype == np.uint8 or (array.dtype.kind == "f" and array.dtype.itemsize <= 8)):
+        # let the frame-by-frame path raise its exact message
+        frames = array if isinstance(array, np.ndarray) and array.ndim >= 1 else []
+        for frame in _preprocess(iter(frames), target, mode, source_name):
+            yield frame[None]
+        return
+    return_shape = (int(array.shape[1]), int(array.shape[2]))
+    block = max(1, int(block))
+    for start in range(0, array.shape[0], block):
+        chunk = array[start:start + block]
+        if chunk.dtype.kind == "f":
+            finite = np.isfinite(chunk).reshape(len(chunk), -1).all(axis=1)
+            if not finite.all():
+                index = start + int(np.flatnonzero(~finite)[0])
+                raise InputError(f"{source_name}: frame {index} contains NaN or infinite values; "
+                                 f"replace them (e.g. numpy.nan_to_num) before running")
+            if start == 0:
+                first = chunk[0]
+                peak = float(np.max(first))
+                if 0.0 < peak <= 1.0 and float(np.min(first)) >= 0.0:
+                    warnings.warn(f"{source_name}: float frames lie within 0..1 but loomgraph "
+                                  f"expects 0..255; multiply them by 255 if that was not "
+                                  f"intended", stacklevel=2)
+        recolour = (mode == "grey" and chunk.ndim == 4) or (mode == "rgb" and chunk.ndim == 3)
+        resize = target is not None and target != return_shape
+        if not recolour and not resize:
+            yield np.ascontiguousarray(chunk, dtype=np.float32)
+            continue
+        yield _convert_block(chunk, target, mode)
+
+
+def _convert_block(chunk: np.ndarray, target, mode: str) -> np.ndarray:
+    """The per-frame conversions of :func:`_preprocess` for a block of checked frames."""
+    import cv2
+
+    out = None
+    for i, frame in enumerate(chunk):
+        image = np.array(frame, dtype=np.float32, order="C")
+        if mode == "grey" and image.ndim == 3:
+            image = cv2.cvtColor(image, cv2.COLOR_RGB2GRAY)
+        elif mode == "rgb" and image.ndim == 2:
+            image = cv2.cvtColor(image, cv2.COLOR_GRAY2RGB)
+        shape = (int(frame.shape[0]), int(frame.shape[1]))
+        if target is not None and target != shape:
+            grows = target[0] > shape[0] or target[1] > shape[1]
+            interpolation = cv2.INTER_LINEAR if grows else cv2.INTER_AREA
+            image = cv2.resize(image, (target[1], target[0]), interpolation=interpolation)
+        if out is None:
+            out = np.empty((len(chunk),) + image.shape, np.float32)
+        out[i] = image
+    return out

@@ -2,12 +2,14 @@
 
 Ring buffers
 ------------
-A port of depth D > 1 is stored as a *mirrored* ring of ``2·D`` slots.  Each
-frame the head moves back by one (``h = (h − 1) mod D``); the new value is
-written at slot ``h`` and copied to ``h + D``.  Then ``buf[h + d]`` is the
-value ``d`` frames ago and ``buf[h + d : h + d + w]`` is a contiguous view of
-the last ``w`` values, newest first, for any ``d + w ≤ D`` — no copies of
-windows are ever made.  A port of depth 1 is one slot, written in place.
+A port of depth D > 1 is a ring of slots.  Each frame the head moves back by
+one (``h = (h − 1) mod D``) and the new value is written at slot ``h``, so the
+value ``d`` frames ago is in slot ``(h + d) mod D``.  A port that some consumer
+reads through a *window* is stored as a *mirrored* ring of ``2·D`` slots: the
+new value is also copied to ``h + D``, so that ``buf[h + d : h + d + w]`` is a
+contiguous view of the last ``w`` values, newest first, for any ``d + w ≤ D``
+— no copies of windows are ever made.  Ports read only through delays need no
+mirror and keep ``D`` slots.  A port of depth 1 is one slot, written in place.
 All slots start at zero, so a delayed value before the clip starts is 0.
 
 Both executors (:mod:`loomgraph.interpreter` and :mod:`loomgraph.compiler`)
@@ -39,12 +41,22 @@ class PortBuffer:
     ref: PortRef
     index: int          # position in Plan.buffers (and in the heads array)
     depth: int
-    data: np.ndarray    # (2·depth or 1, *shape)
+    data: np.ndarray    # (2·depth, *shape) mirrored, (depth, *shape) otherwise
     shape: tuple[int, ...]
+    windowed: bool = False  # some consumer reads a window of it: a mirrored ring
 
     @property
     def mirrored(self) -> bool:
+        return self.depth > 1 and self.windowed
+
+    @property
+    def ring(self) -> bool:
+        """True if the head moves every frame (depth > 1)."""
         return self.depth > 1
+
+    def slot(self, head: int, delay: int) -> int:
+        """The slot holding the value ``delay`` frames ago, given the head."""
+        return head + delay if self.mirrored else (head + delay) % self.depth
 
 
 @dataclass
@@ -64,6 +76,15 @@ class Call:
     kernel: object
     args: list[Arg]
     outputs: list[PortBuffer]
+    layer: type | None = None
+    inputs: dict[str, Arg] = field(default_factory=dict)   # input port -> its argument
+    part: np.ndarray | None = None   # the row form's (H + 1, row_partials) scratch
+
+    @property
+    def rows(self) -> tuple:
+        """The layer's row passes (empty: the kernel only)."""
+        return tuple(self.layer.rows) if self.layer is not None and \
+            self.layer.has_row_form() else ()
 
 
 @dataclass
@@ -81,6 +102,9 @@ class Plan:
         for buf in self.buffers:
             buf.data[...] = 0
         self.heads[:] = 0
+        for call in self.calls:
+            if call.part is not None:
+                call.part[...] = 0
 
 
 def memory_limit() -> int:
@@ -96,9 +120,10 @@ def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]
     by_ref: dict[PortRef, PortBuffer] = {}
     total = 0
     planned = []
+    windowed = _windowed_ports(graph, context)
     for ref, bp in depths.items():
         shape = bind_shape(graph, ref, context.height, context.width)
-        slots = 2 * bp.depth if bp.depth > 1 else 1
+        slots = 2 * bp.depth if bp.depth > 1 and ref in windowed else bp.depth
         nbytes = slots * int(np.prod(shape)) * graph.port(ref).dtype.itemsize
         total += nbytes
         planned.append((ref, bp.depth, shape, slots))
@@ -110,7 +135,8 @@ def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]
             "smaller --size, shorter delays/windows, or raise LOOMGRAPH_MEMORY_LIMIT (bytes)")
     for ref, depth, shape, slots in planned:
         data = np.zeros((slots,) + shape, dtype=graph.port(ref).dtype)
-        buf = PortBuffer(ref=ref, index=len(buffers), depth=depth, data=data, shape=shape)
+        buf = PortBuffer(ref=ref, index=len(buffers), depth=depth, data=data, shape=shape,
+                         windowed=ref in windowed)
         buffers.append(buf)
         by_ref[ref] = buf
 
@@ -119,6 +145,7 @@ def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]
         node = graph.nodes[name]
         layer = node.layer
         args: list[Arg] = []
+        inputs: dict[str, Arg] = {}
         for port_name, port in layer.inputs.items():
             window = layer.window_of(port_name, node.params, context)
             edge = node.inputs.get(port_name)
@@ -128,6 +155,7 @@ def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]
                 args.append(Arg("array", value=zeros))
             else:
                 args.append(Arg("buf", buffer=by_ref[edge.src], delay=edge.delay, window=window))
+            inputs[port_name] = args[-1]
         outputs = []
         for port_name in layer.outputs:
             buf = by_ref[PortRef(name, port_name)]
@@ -142,7 +170,11 @@ def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]
             args.append(Arg("t"))
         for value in layer.constants(node.params, context):
             args.append(Arg("const", value=value))
-        calls.append(Call(node=name, kernel=layer.kernel, args=args, outputs=outputs))
+        part = None
+        if layer.has_row_form():
+            part = np.zeros((context.height + 1, max(1, int(layer.row_partials))), np.float64)
+        calls.append(Call(node=name, kernel=layer.kernel, args=args, outputs=outputs,
+                          layer=layer, inputs=inputs, part=part))
 
     plan = Plan(graph=graph, context=context, buffers=buffers, by_ref=by_ref, calls=calls,
                 inputs=[by_ref[PortRef(n, INPUT_PORT)] for n in graph.inputs])
@@ -155,6 +187,16 @@ def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]
             plan.records[name] = (by_ref[ref], delay)
     _ensure_record_depth(plan)
     return plan
+
+
+def _windowed_ports(graph: Graph, context: Context) -> set[PortRef]:
+    """Ports that some consumer reads through a window (these need a mirrored ring)."""
+    found = set()
+    for edge in graph.edges:
+        node = graph.nodes[edge.dst.owner]
+        if node.layer.window_of(edge.dst.port, node.params, context):
+            found.add(edge.src)
+    return found
 
 
 def bind_shape_input(port, context: Context) -> tuple[int, ...]:

@@ -8,6 +8,8 @@ the recorded outputs and probes grow with its length.
 from __future__ import annotations
 
 import itertools
+import signal
+import threading
 import time
 from typing import Any, Callable, Iterable, Mapping
 
@@ -21,7 +23,15 @@ from .result import Result
 MODES = ("compiled", "interpreted", "python")
 
 
-def _frame_stream(graph: Graph, frames, size, source_name: str):
+# A block of input frames holds at most this many bytes (after conversion to float32).
+BLOCK_BYTES = 32 * 2**20
+
+
+def _block_stream(graph: Graph, frames, size, source_name: str, chunk: int):
+    """Blocks of preprocessed frames, (n, H, W[, 3]) float32, n ≤ ``chunk``.
+
+    An array (or a source backed by one) is converted a block at a time;
+    any other iterable frame by frame, then stacked."""
     from . import media
     if len(graph.inputs) != 1:
         raise ParameterError(f"graph {graph.name!r} has {len(graph.inputs)} inputs; run() feeds one")
@@ -33,14 +43,43 @@ def _frame_stream(graph: Graph, frames, size, source_name: str):
     if isinstance(frames, np.ndarray) and frames.ndim not in (3, 4):
         raise InputError(f"{source_name}: an array of frames must be shaped (T, H, W) or "
                          f"(T, H, W, 3); got shape {frames.shape}")
-    return media.preprocess(iter(frames), size=size, colour=colour, source_name=source_name)
+    array = frames if isinstance(frames, np.ndarray) else getattr(frames, "array", None)
+    if isinstance(array, np.ndarray) and array.ndim in (3, 4):
+        out_shape = tuple(size) if size else array.shape[1:3]
+        channels = 3 if colour == "rgb" else 1
+        per_frame = max(1, int(np.prod(out_shape)) * channels * 4)
+        block = max(1, min(chunk, BLOCK_BYTES // per_frame))
+        return media.preprocess_blocks(array, size=size, colour=colour, source_name=source_name,
+                                       block=block)
+    stream = media.preprocess(iter(frames), size=size, colour=colour, source_name=source_name)
+    return _stacked(stream, chunk)
+
+
+def _stacked(stream, chunk: int):
+    """Stack frames from ``stream`` into blocks of at most ``chunk`` frames (and BLOCK_BYTES)."""
+    first = next(stream, None)
+    if first is None:
+        return
+    block = max(1, min(chunk, BLOCK_BYTES // max(1, first.nbytes)))
+    pending = [first]
+    while True:
+        if len(pending) == block:   # yield before reading on: live frames are not held back
+            yield np.stack(pending)
+            pending = []
+        frame = next(stream, None)
+        if frame is None:
+            break
+        pending.append(frame)
+    if pending:
+        yield np.stack(pending)
 
 
 def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | None = None, *,
         size: tuple[int, int] | None = None, probes: Iterable[str] = (),
         params: Mapping[str, Any] | None = None, mode: str = "compiled", chunk: int = 256,
         progress: bool = False, total: int | None = None, source: str | None = None,
-        on_chunk: Callable[[dict[str, np.ndarray], int], None] | None = None) -> Result:
+        on_chunk: Callable[[dict[str, np.ndarray], int], None] | None = None,
+        fuse: bool = True, parallel: bool | None = None, stop_on_interrupt: bool = False) -> Result:
     """Run ``graph`` over ``frames`` and return a :class:`~loomgraph.result.Result`.
 
     ``frames``: an array (T, H, W) / (T, H, W, 3), any iterable of frames, or a
@@ -53,6 +92,15 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
     per chunk; the default), ``interpreted`` (a Python loop calling each jitted
     kernel: the debugging path) or ``python`` (the kernels' pure-Python source).
     ``on_chunk(records, t0)`` is called after every chunk (for live alarms).
+
+    ``chunk``: frames per call of the executor (also bounded so that a block of
+    input frames stays under ``BLOCK_BYTES``); 1 for live input.  ``fuse``:
+    use the layers' row forms in the compiled loop.  ``parallel``: run the
+    fused row loops on all cores (None: on frames of at least
+    ``compiler.PARALLEL_MIN_PIXELS``); the numbers are the same either way.
+    ``stop_on_interrupt``: the first Ctrl-C (SIGINT) stops the run after the
+    chunk in hand and returns the result so far, with ``result.interrupted``
+    set; a second Ctrl-C interrupts at once.
     """
     if mode not in MODES:
         raise ParameterError(f"mode {mode!r}: choose one of {', '.join(MODES)}")
@@ -64,11 +112,13 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
         raise ParameterError(f"fps must be a positive number (got {fps})")
     source = source or getattr(frames, "name", None) or "array"
     size = tuple(size) if size else graph.size
-    stream = _frame_stream(graph, frames, size, source)
+    stream = _block_stream(graph, frames, size, source, max(1, int(chunk)))
+    first = next(stream, None)
+    if first is None:
+        raise InputError(f"{source}: contains no frames")
     if size is None:  # a native-size graph: bind to the first frame's size
-        first = next(stream)
-        size = first.shape[:2]
-        stream = itertools.chain([first], stream)
+        size = first.shape[1:3]
+    stream = itertools.chain([first], stream)
     context = graph.context(fps=fps, size=size)
     if total is None:
         total = getattr(frames, "n_frames", None)
@@ -84,7 +134,7 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
 
     from . import compiler, interpreter
     if mode == "compiled" and compiler.can_compile(plan):
-        executor = compiler.compile_plan(plan)
+        executor = compiler.compile_plan(plan, fuse=fuse, parallel=parallel)
     else:
         jit = mode != "python"
         def executor(chunks, t0):
@@ -97,23 +147,23 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
     pieces: dict[str, list[np.ndarray]] = {name: [] for name in records}
     t0 = 0
     started = time.perf_counter()
-    try:
-        while True:
-            block = list(itertools.islice(stream, chunk))
-            if not block:
-                break
-            arr = np.stack(block)
-            out = executor([arr], t0)
-            for name, values in out.items():
-                pieces[name].append(values)
-            if on_chunk is not None:
-                on_chunk(out, t0)
-            t0 += len(block)
+    with _Interrupt(stop_on_interrupt) as interrupt:
+        try:
+            for block in stream:
+                out = executor([block], t0)
+                for name, values in out.items():
+                    pieces[name].append(values)
+                t0 += len(block)
+                if bar is not None:
+                    bar.update(len(block))
+                if on_chunk is not None:
+                    on_chunk(out, t0 - len(block))
+                if interrupt.requested:
+                    break
+        finally:
             if bar is not None:
-                bar.update(len(block))
-    finally:
-        if bar is not None:
-            bar.close()
+                bar.close()
+    interrupted = interrupt.requested
     elapsed = time.perf_counter() - started
     if t0 == 0:
         raise InputError(f"{source}: contains no frames")
@@ -129,9 +179,36 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
     if "alarm" in outputs:
         hits = np.flatnonzero(outputs["alarm"])
         alarm_frame = int(hits[0]) if hits.size else None
-    return Result(graph=graph.name, fps=float(fps), frames=t0, outputs=outputs, probes=probe_values,
-                  alarm_frame=alarm_frame, source=source, params=_node_params(graph),
-                  thresholds=_thresholds(graph), elapsed_s=elapsed)
+    result = Result(graph=graph.name, fps=float(fps), frames=t0, outputs=outputs,
+                    probes=probe_values, alarm_frame=alarm_frame, source=source,
+                    params=_node_params(graph), thresholds=_thresholds(graph), elapsed_s=elapsed)
+    result.interrupted = interrupted
+    return result
+
+
+class _Interrupt:
+    """With ``enabled``, the first Ctrl-C asks the run to stop after the current chunk
+    (``requested``); a second one interrupts at once.  Only in the main thread."""
+
+    def __init__(self, enabled: bool):
+        self.enabled = enabled and threading.current_thread() is threading.main_thread()
+        self.requested = False
+        self._previous = None
+
+    def _handler(self, signum, frame):
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def __enter__(self):
+        if self.enabled:
+            self._previous = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc):
+        if self.enabled:
+            signal.signal(signal.SIGINT, self._previous)
+        return False
 
 
 def _node_params(graph: Graph) -> dict[str, Any]:
