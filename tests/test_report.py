@@ -97,7 +97,7 @@ def test_tables_and_figures_render_in_chromium(report, tmp_path):
     assert attrs["decoded"] == attrs["images"], attrs          # every PNG decoded
     assert int(attrs["min-width"]) > 0
     assert int(attrs["tables"]) >= 5
-    assert int(attrs["summary-rows"]) == 4 * 2                  # 4 model/point pairs × 2 datasets
+    assert int(attrs["summary-rows"]) == 4 * 3      # 4 model/point pairs × (2 datasets + all)
     # and the page is not blank
     import cv2
     image = cv2.imread(str(shot))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -20,6 +21,22 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}{'' if n == 1 else 's'}"
+
+
+def _print_tasks(sweep, store, done, out) -> None:
+    sequences = sum(len(v) for v in sweep.datasets.values())
+    print(f"sweep {sweep.name}: {_plural(len(sweep.tasks), 'task')} ({_plural(len(sweep.models), 'model')}, "
+          f"{_plural(len(sweep.points), 'parameter point')}, {_plural(sequences, 'sequence')}), "
+          f"{sum(t['id'] in done for t in sweep.tasks)} finished in {out}")
+    print(f"{'id':16}  {'status':7}  model / parameters / dataset / sequence")
+    for t in sweep.tasks:
+        status = ("done" if t["id"] in done else
+                  "failed" if store.failure_path(t["id"]).exists() else "pending")
+        print(f"{t['id']}  {status:7}  {t['model']} / {t['point']} / {t['dataset']} / {t['item']}")
+
+
 def run(args) -> int:
     from ..sweep import Store, load_sweep, run_sweep
     sweep = load_sweep(args.sweep)
@@ -27,20 +44,15 @@ def run(args) -> int:
     store = Store(out)
     done = store.finished_ids()
     if args.dry_run:
-        failed = {t["id"] for t in sweep.tasks if store.failure_path(t["id"]).exists()}
-        print(f"sweep {sweep.name}: {len(sweep.tasks)} tasks ({len(sweep.models)} models × "
-              f"{len(sweep.points)} parameter points × "
-              f"{sum(len(v) for v in sweep.datasets.values())} sequences), "
-              f"{sum(t['id'] in done for t in sweep.tasks)} finished in {out}")
-        print(f"{'id':16}  {'status':7}  model / parameters / dataset / sequence")
-        for t in sweep.tasks:
-            status = "done" if t["id"] in done else "failed" if t["id"] in failed else "pending"
-            print(f"{t['id']}  {status:7}  {t['model']} / {t['point']} / {t['dataset']} / {t['item']}")
+        try:
+            _print_tasks(sweep, store, done, out)
+        except BrokenPipeError:          # `loomgraph sweep … --dry-run | head`
+            sys.stdout = open(os.devnull, "w")
         return 0
     report = run_sweep(sweep, out, scheduler=args.scheduler, workers=args.workers,
                        progress=not args.quiet and sys.stderr.isatty())
-    print(f"sweep {sweep.name}: {report.total} tasks, {report.skipped} already finished, "
-          f"{report.ok} ran now, {report.failed} failed ({report.seconds:.1f} s"
+    print(f"sweep {sweep.name}: {_plural(report.total, 'task')}, {report.skipped} already "
+          f"finished, {report.ok} ran now, {report.failed} failed ({report.seconds:.1f} s"
           + (f" on {report.cluster}" if report.cluster else "") + ")")
     for tid, error in report.errors[:10]:
         print(f"  failed {tid}: {error}")

@@ -27,13 +27,14 @@ from typing import Any
 
 from ..output import atomic_write_text
 from ..sweep.storage import Store
-from ..sweep.tables import collect, summary
+from ..sweep.tables import ALL, collect, summary
 from . import figures
 from .html import esc, figure, fmt, page, png_b64, table
 
 RATE_METRICS = ("d_r", "f_a", "accuracy", "balanced_accuracy")
 LOWER_IS_BETTER = ("f_a", "loe")
-MAX_PROBE_TASKS = 24
+MAX_PROBE_IMAGES = 120
+MAX_PANELS = 9           # NMP-curve panels per dataset
 MAX_TASK_ROWS = 5000
 
 
@@ -51,7 +52,7 @@ def build_report(folder: str | Path, output: str | Path | None = None) -> Path:
     body.append(_summary(groups, metrics))
     body.append(_ablation(plan, groups, metrics))
     body.append(_trends(plan, rows, groups, metrics))
-    body.append(_curves(plan, rows))
+    body.append(_curves(plan, rows, _tuned_panels(plan, groups)))
     body.append(_probes(rows))
     if plan.get("tuning"):
         body.append(_tuning(plan, groups))
@@ -137,7 +138,8 @@ HEADERS = {"d_r": "D_R", "f_a": "F_A", "balanced_accuracy": "balanced acc.",
 
 
 def _summary(groups: list[dict[str, Any]], metrics: list[str]) -> str:
-    return ("<h2>Summary</h2><p class='meta'>One row per model × parameter point × dataset. "
+    return ("<h2>Summary</h2><p class='meta'>One row per model × parameter point × dataset "
+            f"(and over all datasets, {ALL}). "
             "D_R = detected collision sequences / collision sequences, F_A = alarmed safe "
             "sequences / safe sequences (thesis 3.29–3.30), accuracy (3.32); means over the "
             "finished runs.</p>"
@@ -151,13 +153,14 @@ def _group_label(g: dict[str, Any], many_points: bool) -> str:
 def _ablation(plan: dict[str, Any], groups: list[dict[str, Any]], metrics: list[str]) -> str:
     out = ["<h2>Ablation</h2>"]
     many_points = len(plan["points"]) > 1
-    for dataset in plan["datasets"]:
+    for dataset in list(plan["datasets"]) + [ALL]:
         members = [dict(g, label=_group_label(g, many_points)) for g in groups
                    if g["dataset"] == dataset]
         if not members:
             continue
-        data = figures.ablation_bars(f"dataset {dataset}", members, metrics)
-        out.append(figure(data, f"Dataset {dataset}: rates and mean alarm frame per model"
+        name = "all datasets" if dataset == ALL else f"dataset {dataset}"
+        data = figures.ablation_bars(name, members, metrics)
+        out.append(figure(data, f"{name.capitalize()}: rates and mean alarm frame per model"
                                 + (" and parameter point" if many_points else "")))
     return "\n".join(out)
 
@@ -170,28 +173,36 @@ def _numeric(value) -> float | None:
 
 
 def _trends(plan, rows, groups, metrics) -> str:
-    """Alarm frame against a dataset's varying stimulus parameter; metrics against a grid axis."""
+    """Metrics against a dataset's varying stimulus parameter (e.g. the noise level k), and
+    against the parameter of a one-parameter grid (sensitivity)."""
     out = []
+    many_points = len(plan["points"]) > 1
     for dataset, items in plan["datasets"].items():
-        keys = {k for i in items for k in i["params"]}
+        keys = {k for i in items for k in i["params"] if k != "seed"}
         axes = [k for k in keys if len({str(i["params"].get(k)) for i in items}) > 1
                 and all(_numeric(i["params"].get(k)) is not None for i in items)]
         for key in sorted(axes):
-            series: dict[str, list] = defaultdict(list)
+            panels: dict[str, dict] = {"alarm frame (no alarm: left out)": defaultdict(list),
+                                       "peak NMP": defaultdict(list)}
             for row in rows:
                 if row["dataset"] == dataset and row["status"] == "ok":
-                    name = row["model"] if len(plan["points"]) == 1 else f"{row['model']} / {row['point']}"
+                    name = f"{row['model']} / {row['point']}" if many_points else row["model"]
                     x = _numeric(row["item_params"].get(key))
-                    series[name].append((x, row.get("alarm_frame")))
-            if series:
-                data = figures.sensitivity(f"dataset {dataset}: alarm frame vs {key}", key,
-                                           dict(series), "alarm frame (missing: no alarm)")
-                out.append(figure(data, f"Alarm frame of each run against the stimulus "
-                                        f"parameter {key} (dataset {dataset})"))
+                    panels["alarm frame (no alarm: left out)"][name].append((x, row.get("alarm_frame")))
+                    panels["peak NMP"][name].append((x, row.get("nmp_max")))
+            panels = {k: dict(v) for k, v in panels.items() if any(
+                y is not None for s in v.values() for _, y in s)}
+            if panels:
+                data = figures.trends(f"dataset {dataset}: against {key}", key, panels)
+                out.append(figure(data, f"Each run's alarm frame and peak NMP against the "
+                                        f"stimulus parameter {key} (dataset {dataset}); dots are "
+                                        "single runs, lines their means"))
     by_block = defaultdict(list)
     for p in plan["points"]:
         if p["block"] is not None:
             by_block[p["block"]].append(p)
+    wanted = [m for m in metrics if m in RATE_METRICS] + \
+        [m for m in ("alarm_frame", "nmp_max") if m in metrics]
     for block, points in sorted(by_block.items()):
         keys = {k for p in points for k in p["overrides"]}
         if len(keys) != 1 or len(points) < 2:
@@ -200,23 +211,24 @@ def _trends(plan, rows, groups, metrics) -> str:
         if any(_numeric(p["overrides"][key]) is None for p in points):
             continue
         labels = {p["label"]: _numeric(p["overrides"][key]) for p in points}
-        for metric in [m for m in metrics if m in RATE_METRICS] + \
-                (["alarm_frame"] if "alarm_frame" in metrics else []):
+        panels = {}
+        for metric in wanted:
             series = defaultdict(list)
             for g in groups:
                 if g["point"] in labels:
                     series[f"{g['model']} on {g['dataset']}"].append((labels[g["point"]], g.get(metric)))
             if any(v is not None for s in series.values() for _, v in s):
-                data = figures.sensitivity(f"sensitivity to {key}: {HEADERS.get(metric, metric)}",
-                                           key, dict(series), HEADERS.get(metric, metric))
-                out.append(figure(data, f"{HEADERS.get(metric, metric)} against {key} "
-                                        f"(parameter block {block})"))
+                panels[HEADERS.get(metric, metric)] = dict(series)
+        if panels:
+            out.append(figure(figures.trends(f"sensitivity to {key}", key, panels),
+                              f"Metrics per dataset against {key} (parameter block {block}; the "
+                              "other parameters as in the model)"))
     if not out:
         return ""
     return "<h2>Trends and sensitivity</h2>" + "\n".join(out)
 
 
-def _curves(plan, rows) -> str:
+def _curves(plan, rows, preferred=None) -> str:
     out = ["<h2>NMP curves</h2>"]
     curve_names = sorted({c for r in rows for c in (r.get("curves") or {})})
     curve = "nmp" if "nmp" in curve_names else (curve_names[0] if curve_names else None)
@@ -224,6 +236,7 @@ def _curves(plan, rows) -> str:
         return out[0] + "<p class='meta'>(no curves recorded)</p>"
     thresholds = {}
     many_points = len(plan["points"]) > 1
+    preferred = {f"{m} / baseline" for m in plan["models"]} | set(preferred or ())
     for dataset in plan["datasets"]:
         panels: dict[str, list] = defaultdict(list)
         for row in rows:
@@ -231,17 +244,25 @@ def _curves(plan, rows) -> str:
                 continue
             panel = f"{row['model']} / {row['point']}" if many_points else row["model"]
             thresholds[panel] = plan["models"][row["model"]].get("spiking_threshold")
-            panels[panel].append({"label": row["item"], "values": row["curves"][curve],
+            params = {k: v for k, v in row["item_params"].items() if k != "seed"}
+            label = ",".join(f"{k}={v}" for k, v in params.items()) or row["item"]
+            if any(r["label"] == label for r in panels[panel]):
+                continue         # one curve per condition: the first seed's
+            panels[panel].append({"label": label, "values": row["curves"][curve],
                                   "alarm_frame": row.get("alarm_frame")})
         if not panels:
             continue
-        names = list(panels)
-        for start in range(0, len(names), 9):   # at most 9 panels per figure
-            chunk = {n: panels[n] for n in names[start:start + 9]}
-            data = figures.nmp_curves(f"dataset {dataset}", chunk, thresholds, curve)
-            out.append(figure(data, f"{curve} over frames, dataset {dataset}"
-                                    + (f" (panels {start + 1}–{start + len(chunk)})"
-                                       if len(names) > 9 else "")))
+        names = sorted(panels, key=lambda n: (n not in preferred, list(panels).index(n)))
+        shown = {n: panels[n] for n in names[:MAX_PANELS]}
+        data = figures.nmp_curves(f"dataset {dataset}", shown, thresholds, curve)
+        seeds = {r["item_params"].get("seed") for r in rows if r["dataset"] == dataset} - {None}
+        caption = f"{curve} over frames, dataset {dataset}"
+        if len(seeds) > 1:
+            caption += f"; the first of {len(seeds)} seeds per condition"
+        if len(names) > MAX_PANELS:
+            caption += (f"; {MAX_PANELS} of {len(names)} model / point pairs (the baseline and "
+                        "tuned points first; every curve is in results/*.json)")
+        out.append(figure(data, caption))
     return "\n".join(out)
 
 
@@ -249,22 +270,38 @@ def _probes(rows) -> str:
     tasks = [r for r in rows if r.get("probes")]
     if not tasks:
         return ""
-    out = ["<h2>Probed layers</h2>", "<p class='meta'>Each image is one frame of the probed "
-           "port (the frame of peak NMP unless the sweep says otherwise), scaled to its own "
-           "range; magma for non-negative maps, red–blue around 0 for signed ones.</p>"]
-    for row in tasks[:MAX_PROBE_TASKS]:
-        out.append(f"<h3>{esc(row['model'])} / {esc(row['point'])} / {esc(row['dataset'])} / "
-                   f"{esc(row['item'])}</h3><div class='probes'>")
-        for name, probe in row["probes"].items():
-            caption = (f"{name}, frame {probe['frame']}, range {fmt(probe['min'])} … "
-                       f"{fmt(probe['max'])}")
-            out.append(f"<figure>{png_b64(probe['png'], caption, 'probe')}"
-                       f"<figcaption>{esc(caption)}</figcaption></figure>")
+    out = ["<h2>Probed layers</h2>", "<p class='meta'>One frame of each probed port (the frame "
+           "of peak NMP unless the sweep says otherwise), scaled to its own range: magma for "
+           "non-negative maps, red–blue around 0 for signed ones.</p>"]
+    groups: dict[tuple, list] = defaultdict(list)
+    for row in tasks:
+        groups[(row["model"], row["point"], row["dataset"])].append(row)
+    shown = 0
+    for (model, point, dataset), members in groups.items():
+        out.append(f"<h3>{esc(model)} / {esc(point)} / {esc(dataset)}</h3><div class='probes'>")
+        for row in members:
+            if shown >= MAX_PROBE_IMAGES:
+                break
+            for name, probe in row["probes"].items():
+                caption = (f"{row['item']} · {name} · frame {probe['frame']} · "
+                           f"{fmt(probe['min'])} … {fmt(probe['max'])}")
+                out.append(f"<figure>{png_b64(probe['png'], caption, 'probe')}"
+                           f"<figcaption>{esc(caption)}</figcaption></figure>")
+                shown += 1
         out.append("</div>")
-    if len(tasks) > MAX_PROBE_TASKS:
-        out.append(f"<p class='meta'>… and {len(tasks) - MAX_PROBE_TASKS} more tasks with probes "
-                   "(in results/*.json).</p>")
+    total = sum(len(r["probes"]) for r in tasks)
+    if total > shown:
+        out.append(f"<p class='meta'>{shown} of {total} probe images shown; all are in "
+                   "results/*.json.</p>")
     return "\n".join(out)
+
+
+def _tuned_panels(plan, groups) -> list[str]:
+    if not plan.get("tuning"):
+        return []
+    tuning = plan["tuning"]
+    chosen = [choose(groups, m, tuning["train"], tuning["objective"]) for m in plan["models"]]
+    return [f"{g['model']} / {g['point']}" for g in chosen if g is not None]
 
 
 def choose(groups: list[dict[str, Any]], model: str, dataset: str, objective: str):
@@ -285,8 +322,8 @@ def _tuning(plan, groups) -> str:
            f"<b>{esc(train)}</b> only ({esc(', '.join(i['label'] for i in plan['datasets'][train]))}) "
            f"and then reported on <b>{esc(holdout)}</b> "
            f"({esc(', '.join(i['label'] for i in plan['datasets'][holdout]))}), which played no part "
-           "in the choice. The holdout numbers of every point are shown for reference, not "
-           "used.</p>"]
+           "in the choice (ties go to the point listed first). The holdout numbers of every "
+           "point are shown for reference, not used.</p>"]
     result_rows, best_rows = [], []
     for model in plan["models"]:
         best = choose(groups, model, train, objective)

@@ -38,13 +38,14 @@ def nmp_curves(title: str, panels: dict[str, list[dict[str, Any]]],
     rows = math.ceil(n / cols)
     fig = _figure(4.2 * cols, 3.0 * rows)
     axes = fig.subplots(rows, cols, squeeze=False)
-    cmap = __import__("matplotlib").colormaps["viridis"]
+    from matplotlib import colormaps
     for ax in axes.flat[n:]:
         ax.set_visible(False)
     for ax, (name, runs) in zip(axes.flat, panels.items()):
         shown = runs[:MAX_CURVES]
         for i, run in enumerate(shown):
-            colour = cmap(i / max(1, len(shown) - 1)) if len(shown) > 1 else "C0"
+            colour = (f"C{i}" if len(shown) <= 10 else
+                      colormaps["viridis"](i / max(1, len(shown) - 1)))
             values = [math.nan if v is None else v for v in run["values"]]
             ax.plot(range(len(values)), values, color=colour, lw=1.3, label=run["label"])
             alarm = run.get("alarm_frame")
@@ -104,20 +105,38 @@ def ablation_bars(title: str, groups: Sequence[dict[str, Any]], metrics: Sequenc
     return _png(fig)
 
 
-def sensitivity(title: str, key: str, series: dict[str, list[tuple[float, float | None]]],
-                ylabel: str) -> bytes:
-    """A metric against one parameter, one line per model / dataset."""
-    fig = _figure(5.5, 3.4)
-    ax = fig.subplots()
-    for i, (name, pairs) in enumerate(series.items()):
-        pairs = sorted(pairs)
-        ax.plot([p[0] for p in pairs], [math.nan if p[1] is None else p[1] for p in pairs],
-                marker="o", lw=1.3, color=f"C{i % 10}", label=name)
-    ax.set_xlabel(key)
-    ax.set_ylabel(ylabel)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(title, fontsize=10)
+def trends(title: str, key: str, panels: dict[str, dict[str, list[tuple[float, float | None]]]]) -> bytes:
+    """Metrics against one parameter: one panel per metric, one line per model / dataset.
+
+    Several values at one x (e.g. noise seeds) are drawn as dots and joined by their mean;
+    a missing value (None: e.g. no alarm) is left out of the mean.
+    """
+    n = max(1, len(panels))
+    cols = min(3, n)
+    rows = math.ceil(n / cols)
+    fig = _figure(4.6 * cols, 3.3 * rows)
+    axes = fig.subplots(rows, cols, squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    for ax, (ylabel, series) in zip(axes.flat, panels.items()):
+        for i, (name, pairs) in enumerate(series.items()):
+            by_x: dict[float, list[float]] = {}
+            for x, y in pairs:
+                by_x.setdefault(x, [])
+                if y is not None:
+                    by_x[x].append(y)
+            xs = sorted(by_x)
+            means = [sum(by_x[x]) / len(by_x[x]) if by_x[x] else math.nan for x in xs]
+            colour = f"C{i % 10}"
+            if any(len(v) > 1 for v in by_x.values()):
+                ax.scatter([x for x in xs for _ in by_x[x]], [y for x in xs for y in by_x[x]],
+                           s=10, color=colour, alpha=0.45)
+            ax.plot(xs, means, marker="o", lw=1.3, color=colour, label=name)
+        ax.set_xlabel(key)
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(title, fontsize=11)
     return _png(fig)
 
 

@@ -26,7 +26,7 @@ pre { background: #f6f8fa; padding: .6em .8em; overflow-x: auto; font-size: 12px
 figure { margin: 1em 0; } figcaption { color: #57606a; font-size: 12px; }
 img.plot { max-width: 100%; border: 1px solid #eaeef2; }
 .probes { display: flex; flex-wrap: wrap; gap: 10px; }
-.probes figure { margin: 0; width: 200px; } .probes img { width: 192px;
+.probes figure { margin: 0; width: 136px; } .probes img { width: 128px;
   image-rendering: pixelated; border: 1px solid #eaeef2; }
 details > summary { cursor: pointer; color: #0969da; }
 """

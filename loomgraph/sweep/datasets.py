@@ -18,9 +18,13 @@ from __future__ import annotations
 
 import glob
 import itertools
+import os
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from ..errors import InputError, did_you_mean
 from .schema import CrashDataset, FilesDataset, StimulusDataset
@@ -143,16 +147,44 @@ def _file_items(name: str, spec: FilesDataset, base_dir: Path) -> list[Item]:
     return items
 
 
-def open_frames(source: dict[str, Any], size: tuple[int, int] | None, fps: float | None):
-    """The frames of one item (on a worker) and the frame rate to run them at."""
+def open_frames(source: dict[str, Any], size: tuple[int, int] | None, fps: float | None,
+                colour: str = "grey", graph_fps: float = 30.0):
+    """The frames of one item (on a worker), the frame rate and size to run them at.
+
+    The frame rate is the dataset's ``fps``, else the sweep's ``run.fps``, else a video's own
+    rate, else (stimuli) the graph's.
+    """
     if "stimulus" in source:
         from ..stimuli import generate
         size = tuple(source.get("size") or size or (96, 128))
-        fps = float(source.get("fps") or fps or 30.0)
+        fps = float(source.get("fps") or fps or graph_fps)
         return generate(source["stimulus"], source["params"], size=size, fps=fps,
                         seed=source["seed"]), fps, size
-    from ..media import open_source
-    return open_source(source["path"]), source.get("fps") or fps, size
+    frames, native_fps = decoded(source["path"], size, colour)
+    return frames, source.get("fps") or fps or native_fps, size
+
+
+# A sweep runs the same clip through many models and parameter points, and decoding a video
+# costs far more than running a graph on it at 96 x 128: each worker keeps the clips it has
+# decoded and resized, least recently used first out, up to LOOMGRAPH_SWEEP_CACHE_MB (256).
+_CLIPS: "OrderedDict[tuple, tuple[np.ndarray, float | None]]" = OrderedDict()
+
+
+def decoded(path: str, size: tuple[int, int] | None, colour: str):
+    """The clip at ``path`` as a (T, H, W[, 3]) float32 array, as ``Graph.run`` would see it."""
+    from ..media import open_source, preprocess
+    key = (path, os.path.getmtime(path), tuple(size) if size else None, colour)
+    if key in _CLIPS:
+        _CLIPS.move_to_end(key)
+        return _CLIPS[key]
+    source = open_source(path)
+    frames = np.stack(list(preprocess(iter(source), size=size, colour=colour,
+                                      source_name=source.name)))
+    _CLIPS[key] = (frames, source.fps)
+    limit = float(os.environ.get("LOOMGRAPH_SWEEP_CACHE_MB", "256")) * 2 ** 20
+    while _CLIPS and sum(f.nbytes for f, _ in _CLIPS.values()) > limit:
+        _CLIPS.popitem(last=False)
+    return frames, source.fps
 
 
 def verdict(alarm_frame: int | None, frames: int, collision: bool | None, scoring: str) -> str | None:

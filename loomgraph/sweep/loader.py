@@ -8,6 +8,7 @@ graph is reported at that edit with the graph loader's own message.
 
 from __future__ import annotations
 
+import re
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -253,7 +254,8 @@ def _points(doc: Document, spec: schema.SweepSpec, models: dict[str, Graph]) -> 
                     try:
                         models[m].with_params({key: value})
                     except ParameterError as exc:
-                        raise doc.error(f"model {m!r}: {exc}", loc + (kinds[0],)
+                        message = re.sub(r"^--set( \S+=…)?: ", "", str(exc))
+                        raise doc.error(f"model {m!r}: {message}", loc + (kinds[0],)
                                         + (("space",) if kinds[0] == "random" else ()) + (key,)) from None
         points.extend(block_pts)
     return union(points)

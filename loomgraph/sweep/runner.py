@@ -68,7 +68,7 @@ def _client(scheduler: str | None, workers: int | None):
                                  "leave out --scheduler to run on this machine") from None
     n = workers or max(1, min(os.cpu_count() or 1, 8))
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+                           dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
     return Client(cluster), cluster
 
 
@@ -106,8 +106,8 @@ def _execute(sweep, store, todo, report, scheduler, workers, progress) -> None:
     client, cluster = _client(scheduler, workers)
     try:
         info = client.scheduler_info()
-        report.cluster = (f"{scheduler or 'LocalCluster'} with {len(info.get('workers', {}))} "
-                          "workers")
+        n = len(info.get("workers", {}))
+        report.cluster = f"{scheduler or 'LocalCluster'} with {n} worker{'s' if n != 1 else ''}"
         out_dir = str(store.root.resolve())
         futures = {}
         for task in todo:

@@ -55,10 +55,17 @@ def collect(store: Store, plan: dict[str, Any], *, full: bool = False) -> list[d
     return rows
 
 
+ALL = "(all)"
+
+
 def summary(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Per model × point × dataset, and over all datasets (``(all)``) when there are several."""
     groups: dict[tuple, list[dict]] = {}
     for row in rows:
         groups.setdefault((row["model"], row["point"], row["dataset"]), []).append(row)
+    if len({row["dataset"] for row in rows}) > 1:
+        for row in rows:
+            groups.setdefault((row["model"], row["point"], ALL), []).append(row)
     out = []
     for (model, point, dataset), members in groups.items():
         out.append({"model": model, "point": point, "dataset": dataset, **group_metrics(members)})

@@ -136,7 +136,10 @@ def compute(payload: dict[str, Any]) -> dict[str, Any]:
     graph = build_graph(payload)
     run = payload["run"]
     size = tuple(run["size"]) if run.get("size") else graph.size
-    frames, fps, size = open_frames(payload["source"], size, run.get("fps"))
+    kinds = {port.kind for port in graph.inputs.values()}
+    frames, fps, size = open_frames(payload["source"], size, run.get("fps"),
+                                    colour="rgb" if kinds == {"rgb"} else "grey",
+                                    graph_fps=graph.fps)
     result = graph.run(frames, fps=fps, size=size, mode=run.get("mode", "compiled"),
                        probes=payload["probes"])
     metrics = run_metrics(result, payload)
