@@ -52,7 +52,7 @@ from typing import Any, ClassVar, Iterable
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from .errors import GraphFileError, LoomgraphError, RegistryError, did_you_mean
+from .errors import GraphFileError, RegistryError, did_you_mean
 from .graph import Graph, _build, _first_error
 from .registry import Registry
 from .yamlfile import Document, Loc, format_loc
@@ -437,7 +437,7 @@ def _apply_add(state: _State, edit: AddEdit) -> None:
                    "node")
     if edit.node in (state.data.get("inputs") or {}):
         state.fail(f"{edit.node!r} is the name of a graph input; pick another name", "node")
-    layer = state.layer(edit.layer, "layer")
+    state.layer(edit.layer, "layer")          # the layer type must exist
     spec: dict[str, Any] = {"layer": edit.layer, "params": dict(edit.params),
                             "inputs": dict(edit.inputs)}
     if edit.doc:
@@ -461,7 +461,6 @@ def _apply_add(state: _State, edit: AddEdit) -> None:
         delay = _edge(old)[1] if old is not None else 0
         c["inputs"][in_port] = _edge_value(src, delay)
         state.touch("nodes", consumer, "inputs", in_port)
-    del layer
 
 
 def _apply_connect(state: _State, edit: ConnectEdit) -> None:

@@ -9,6 +9,7 @@ graph is reported at that edit with the graph loader's own message.
 from __future__ import annotations
 
 import re
+import types
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -94,7 +95,7 @@ def _model_at(model: type[BaseModel], loc: Loc) -> type[BaseModel] | None:
 
 def _unwrap(tp):
     args = [a for a in typing.get_args(tp) if a is not type(None)]
-    if typing.get_origin(tp) in (typing.Union, getattr(__import__("types"), "UnionType")) and len(args) == 1:
+    if typing.get_origin(tp) in (typing.Union, types.UnionType) and len(args) == 1:
         return args[0]
     return tp
 

@@ -40,12 +40,8 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 FORMAT_VERSION = 1
 
-MODES = ("compiled", "interpreted", "python")
-RUN_METRICS = ("alarm_frame", "time", "nmp_max", "loe", "f_measure")
-GROUP_METRICS = ("d_r", "f_a", "accuracy", "balanced_accuracy")
-METRICS = GROUP_METRICS + RUN_METRICS
+GROUP_METRICS = ("d_r", "f_a", "accuracy", "balanced_accuracy")   # over a dataset's sequences
 DEFAULT_METRICS = ["d_r", "f_a", "accuracy", "alarm_frame", "time"]
-OBJECTIVES = ("accuracy", "balanced_accuracy", "d_r", "f_a", "loe", "f_measure")
 
 
 class Strict(BaseModel):
@@ -233,10 +229,3 @@ class SweepSpec(Strict):
 def model_keys(model: type[BaseModel]) -> list[str]:
     return [f.alias or name for name, f in model.model_fields.items()]
 
-
-# the schema model at each key path of a sweep file, for "did you mean" suggestions
-LOCATIONS: dict[tuple, type[BaseModel]] = {
-    (): SweepSpec, ("run",): RunSpec, ("models", "*"): ModelSpec, ("record",): RecordSpec,
-    ("tuning",): TuningSpec, ("metric_options",): MetricOptions,
-    ("metric_options", "loe"): LoeSpec, ("metric_options", "f_measure"): MotionCueSpec,
-}

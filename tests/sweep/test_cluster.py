@@ -9,9 +9,7 @@ twice, and the results must equal those of a run on the default LocalCluster.
 import json
 import os
 import signal
-import subprocess
 import sys
-import time
 from collections import Counter
 from datetime import datetime
 

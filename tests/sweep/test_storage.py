@@ -1,0 +1,81 @@
+"""The write-once rules of the results folder: what a rescheduled or duplicate attempt does."""
+
+import json
+import multiprocessing
+from collections import Counter
+
+import pytest
+
+from loomgraph.sweep import Store, load_sweep
+from loomgraph.sweep.tasks import execute_task
+
+from .conftest import attempts, write
+
+SWEEP = """\
+sweep: 1
+name: storage
+run: {size: [24, 32], mode: python}
+models:
+  D: {graph: tpm}
+datasets:
+  loom: {stimulus: looming, params: {approach_frames: 120, supersample: 1}}
+"""
+
+
+@pytest.fixture
+def prepared(tmp_path):
+    sweep = load_sweep(write(tmp_path, SWEEP))
+    store = Store(tmp_path / "out")
+    store.prepare(sweep.name, sweep.text, sweep.plan())
+    return sweep.tasks[0], store
+
+
+def test_a_rescheduled_attempt_reuses_the_result(prepared):
+    task, store = prepared
+    first = execute_task(task, str(store.root), "run-1")
+    written = store.result_path(task["id"]).read_bytes()
+    again = execute_task(task, str(store.root), "run-1")
+    assert first["status"] == again["status"] == "ok"
+    assert not first["reused"] and again["reused"]
+    assert store.result_path(task["id"]).read_bytes() == written     # never rewritten
+    assert [a["status"] for a in attempts(store.root)[task["id"]]] == ["computed", "reused"]
+
+
+def _attempt(args):
+    task, root = args
+    return execute_task(task, root, "race")["reused"]
+
+
+def test_two_concurrent_attempts_compute_once(prepared):
+    task, store = prepared
+    with multiprocessing.get_context("spawn").Pool(2) as pool:
+        reused = pool.map(_attempt, [(task, str(store.root))] * 2)
+    assert sorted(reused) == [False, True]
+    statuses = Counter(a["status"] for a in attempts(store.root)[task["id"]])
+    assert statuses == {"computed": 1, "reused": 1}
+
+
+def test_write_result_once(tmp_path):
+    store = Store(tmp_path)
+    (tmp_path / "results").mkdir()
+    (tmp_path / "failures").mkdir()
+    store.write_failure("t", {"status": "failed"})
+    assert store.write_result_once("t", {"value": 1})
+    assert not store.failure_path("t").exists()          # a success clears the failure
+    assert not store.write_result_once("t", {"value": 2})
+    assert json.loads(store.result_path("t").read_text()) == {"value": 1}
+    assert not list((tmp_path / "results").glob(".*.tmp"))  # no temporary file left
+
+
+def test_a_worker_that_cannot_see_the_folder_says_so(tmp_path, prepared):
+    task, _ = prepared
+    from loomgraph.errors import LoomgraphError
+    with pytest.raises(LoomgraphError, match="not visible on worker host"):
+        execute_task(task, str(tmp_path / "elsewhere"), "run")
+
+
+def test_the_folder_belongs_to_one_sweep(prepared, tmp_path):
+    _, store = prepared
+    from loomgraph.errors import LoomgraphError
+    with pytest.raises(LoomgraphError, match="holds the results of sweep 'storage'"):
+        store.prepare("other", "", {"tasks": []})
