@@ -81,16 +81,26 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, scheduler: str | None = None
         raise LoomgraphError("--workers starts a local cluster; with --scheduler the cluster's own "
                              "workers run the tasks: drop one of the two")
     store = Store(out_dir)
-    store.prepare(sweep.name, sweep.text, sweep.plan())
+    store.check_owner(sweep.name)
     todo = pending_tasks(sweep, store)
-    run_id = new_run_id()
-    report = RunReport(run_id=run_id, total=len(sweep.tasks), skipped=len(sweep.tasks) - len(todo))
-    started, t0 = now(), time.perf_counter()
-    record = {"run": run_id, "started": started, "pid": os.getpid(), "tasks": report.total,
-              "skipped": report.skipped, "submitted": len(todo), "status": "running"}
-    store.write_run(run_id, record)
-    if todo:
-        _execute(sweep, store, todo, report, scheduler, workers, progress)
+    # connect before writing anything, so an unreachable scheduler leaves no folder behind
+    client, cluster = _client(scheduler, workers) if todo else (None, None)
+    try:
+        store.prepare(sweep.name, sweep.text, sweep.plan())
+        run_id = new_run_id()
+        report = RunReport(run_id=run_id, total=len(sweep.tasks),
+                           skipped=len(sweep.tasks) - len(todo))
+        started, t0 = now(), time.perf_counter()
+        record = {"run": run_id, "started": started, "pid": os.getpid(), "tasks": report.total,
+                  "skipped": report.skipped, "submitted": len(todo), "status": "running"}
+        store.write_run(run_id, record)
+        if todo:
+            _execute(client, scheduler, sweep, store, todo, report, progress)
+    finally:
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
     report.seconds = time.perf_counter() - t0
     write_tables(store, sweep.plan())
     store.write_run(run_id, {**record, "status": "finished", "finished": now(),
@@ -99,43 +109,37 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, scheduler: str | None = None
     return report
 
 
-def _execute(sweep, store, todo, report, scheduler, workers, progress) -> None:
+def _execute(client, scheduler, sweep, store, todo, report, progress) -> None:
     from dask.distributed import as_completed
     from tqdm import tqdm
 
-    client, cluster = _client(scheduler, workers)
-    try:
-        info = client.scheduler_info()
-        n = len(info.get("workers", {}))
-        report.cluster = f"{scheduler or 'LocalCluster'} with {n} worker{'s' if n != 1 else ''}"
-        out_dir = str(store.root.resolve())
-        futures = {}
-        for task in todo:
-            future = client.submit(execute_task, task, out_dir, report.run_id,
-                                   key=f"loomgraph-{task['id']}", pure=False, retries=0)
-            futures[future] = task
-        bar = tqdm(total=len(todo), unit="task", desc=sweep.name, file=sys.stderr,
-                   disable=not progress, dynamic_ncols=True)
-        with bar:
-            for future in as_completed(futures):
-                task = futures.pop(future)
-                try:
-                    row = future.result()
-                except Exception as exc:  # the task never returned: KilledWorker, lost scheduler
-                    row = _record_lost(store, task, report.run_id, exc)
-                future.release()
-                if row.get("status") == "ok":
-                    report.ok += 1
-                    report.reused += bool(row.get("reused"))
-                else:
-                    report.failed += 1
-                    report.errors.append((task["id"], row.get("error", "?")))
-                bar.set_postfix(ok=report.ok, failed=report.failed, refresh=False)
-                bar.update(1)
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+    info = client.scheduler_info()
+    n = len(info.get("workers", {}))
+    report.cluster = f"{scheduler or 'LocalCluster'} with {n} worker{'s' if n != 1 else ''}"
+    out_dir = str(store.root.resolve())
+    futures = {}
+    for task in todo:
+        future = client.submit(execute_task, task, out_dir, report.run_id,
+                               key=f"loomgraph-{task['id']}", pure=False, retries=0)
+        futures[future] = task
+    bar = tqdm(total=len(todo), unit="task", desc=sweep.name, file=sys.stderr,
+               disable=not progress, dynamic_ncols=True)
+    with bar:
+        for future in as_completed(futures):
+            task = futures.pop(future)
+            try:
+                row = future.result()
+            except Exception as exc:  # the task never returned: KilledWorker, lost scheduler
+                row = _record_lost(store, task, report.run_id, exc)
+            future.release()
+            if row.get("status") == "ok":
+                report.ok += 1
+                report.reused += bool(row.get("reused"))
+            else:
+                report.failed += 1
+                report.errors.append((task["id"], row.get("error", "?")))
+            bar.set_postfix(ok=report.ok, failed=report.failed, refresh=False)
+            bar.update(1)
 
 
 def _record_lost(store: Store, task: dict[str, Any], run_id: str, exc: BaseException) -> dict:

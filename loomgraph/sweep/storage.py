@@ -77,14 +77,19 @@ class Store:
         return self.root / "locks" / f"{task_id}.lock"
 
     # ------------------------------------------------------------------ setup
-    def prepare(self, sweep_name: str, sweep_text: str, plan: dict[str, Any]) -> None:
-        """Create the folder (or check it belongs to this sweep) and write the plan."""
+    def check_owner(self, sweep_name: str) -> None:
+        """A folder that holds another sweep's results is not reused."""
         marker = self.root / MARKER
         if marker.exists():
             owner = marker.read_text(encoding="utf-8").strip()
             if owner != sweep_name:
                 raise LoomgraphError(f"{self.root}: holds the results of sweep {owner!r}, not "
                                      f"{sweep_name!r}; choose another --out folder")
+
+    def prepare(self, sweep_name: str, sweep_text: str, plan: dict[str, Any]) -> None:
+        """Create the folder (or check it belongs to this sweep) and write the plan."""
+        self.check_owner(sweep_name)
+        marker = self.root / MARKER
         for sub in ("results", "failures", "attempts", "locks", "runs"):
             try:
                 (self.root / sub).mkdir(parents=True, exist_ok=True)
