@@ -35,6 +35,7 @@ RATE_METRICS = ("d_r", "f_a", "accuracy", "balanced_accuracy")
 LOWER_IS_BETTER = ("f_a", "loe")
 MAX_PROBE_IMAGES = 120
 MAX_PANELS = 9           # NMP-curve panels per dataset
+MAX_SERIES = 8           # lines per trend panel
 MAX_TASK_ROWS = 5000
 
 
@@ -193,10 +194,17 @@ def _trends(plan, rows, groups, metrics) -> str:
             panels = {k: dict(v) for k, v in panels.items() if any(
                 y is not None for s in v.values() for _, y in s)}
             if panels:
+                names = list(next(iter(panels.values())))
+                keep = sorted(names, key=lambda n: (not n.endswith("/ baseline"),
+                                                    names.index(n)))[:MAX_SERIES]
+                panels = {k: {n: v[n] for n in names if n in keep and n in v}
+                          for k, v in panels.items()}
                 data = figures.trends(f"dataset {dataset}: against {key}", key, panels)
+                note = (f"; {len(keep)} of {len(names)} model / point pairs (baseline points "
+                        "first)") if len(names) > len(keep) else ""
                 out.append(figure(data, f"Each run's alarm frame and peak NMP against the "
                                         f"stimulus parameter {key} (dataset {dataset}); dots are "
-                                        "single runs, lines their means"))
+                                        f"single runs, lines their means{note}"))
     by_block = defaultdict(list)
     for p in plan["points"]:
         if p["block"] is not None:
