@@ -22,22 +22,22 @@ def log_compression_kernel(s, out, lam):
 
 @njit(cache=True, nogil=True)
 def log_compression_rows(y0, y1, part, s, out, lam):
-    # S is mostly zero: count the positive cells (a vectorised pass), clear the
-    # row, and take the logarithm only where S > 0 — the kernel's expression.
+    # S is mostly zero: clear the row and list the cells with S > 0 (both
+    # vectorised), then take the kernel's logarithm at the listed cells only.
     w = s.shape[1]
     zero = np.float32(0.0)
+    cells = np.empty(w, np.int64)
     for y in range(y0, y1):
         src, dst = s[y], out[y]
-        hits = 0
+        k = 0
         for x in range(w):
-            hits += src[x] > 0
+            cells[k] = x
+            k += src[x] > 0
         for x in range(w):
             dst[x] = zero
-        if hits:
-            for x in range(w):
-                v = src[x]
-                if v > 0:
-                    dst[x] = lam * math.log10(np.float32(1.0) + v)
+        for j in range(k):
+            x = cells[j]
+            dst[x] = lam * math.log10(np.float32(1.0) + src[x])
 
 
 class LogCompression(Layer):

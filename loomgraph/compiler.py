@@ -222,16 +222,37 @@ def generate_source(plan: Plan, *, fuse: bool = True, parallel: bool = False):
 # --------------------------------------------------------------------------- loading
 
 
+_FOLDER_HASHES: dict[Path, str] = {}
+
+
+def _folder_hash(folder: Path) -> str:
+    """Hash of every module in a kernel's folder (once per process: Numba's own cache
+    does not notice edits to a kernel's callees, so the key covers the whole folder)."""
+    digest = _FOLDER_HASHES.get(folder)
+    if digest is None:
+        h = hashlib.sha256()
+        for path in sorted(folder.glob("*.py")):
+            h.update(path.name.encode())
+            h.update(path.read_bytes())
+        digest = _FOLDER_HASHES[folder] = h.hexdigest()
+    return digest
+
+
+_FINGERPRINTS: dict[tuple[str, str], str] = {}
+
+
 def _kernel_fingerprint(kernel) -> str:
     func = kernel.py_func
-    h = hashlib.sha256(f"{func.__module__}.{func.__qualname__}".encode())
-    try:
-        folder = Path(inspect.getfile(func)).parent
-        for path in sorted(folder.glob("*.py")):
-            h.update(path.read_bytes())
-    except (TypeError, OSError):
-        h.update(inspect.getsource(func).encode())
-    return h.hexdigest()
+    key = (func.__module__, func.__qualname__)
+    found = _FINGERPRINTS.get(key)
+    if found is None:
+        h = hashlib.sha256(f"{func.__module__}.{func.__qualname__}".encode())
+        try:
+            h.update(_folder_hash(Path(inspect.getfile(func)).parent).encode())
+        except (TypeError, OSError):
+            h.update(inspect.getsource(func).encode())
+        found = _FINGERPRINTS[key] = h.hexdigest()
+    return found
 
 
 def _functions(plan: Plan):
@@ -248,13 +269,9 @@ def _functions(plan: Plan):
 
 def _fingerprints(functions) -> str:
     digest = hashlib.sha256()
-    seen: dict[tuple[str, str], str] = {}
     for func in functions.values():
-        key = (func.py_func.__module__, func.py_func.__qualname__)
-        if key not in seen:
-            seen[key] = _kernel_fingerprint(func)
-        digest.update(seen[key].encode())
-    digest.update(Path(fusion.__file__).read_bytes())
+        digest.update(_kernel_fingerprint(func).encode())
+    digest.update(_folder_hash(Path(fusion.__file__).parent).encode())
     return digest.hexdigest()
 
 

@@ -68,6 +68,7 @@ class Arg:
     delay: int = 0
     window: int | None = None
     value: object = None
+    initial: np.ndarray | None = None   # a state array's initial value (for Plan.reset)
 
 
 @dataclass
@@ -99,12 +100,21 @@ class Plan:
     heads: np.ndarray = None  # int64 per buffer
 
     def reset(self) -> None:
+        """Back to the state before the first frame: buffers zero, layer state initial."""
         for buf in self.buffers:
             buf.data[...] = 0
         self.heads[:] = 0
         for call in self.calls:
             if call.part is not None:
                 call.part[...] = 0
+            for arg in call.args:
+                if arg.initial is not None:
+                    arg.value[...] = arg.initial
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes held in ring buffers."""
+        return sum(b.data.nbytes for b in self.buffers)
 
 
 def memory_limit() -> int:
@@ -165,7 +175,8 @@ def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]
         for state_name in layer.state:
             if state_name not in state:
                 raise LoomgraphError(f"layer {layer.name!r}: initial_state() gave no array {state_name!r}")
-            args.append(Arg("array", value=np.ascontiguousarray(state[state_name])))
+            value = np.ascontiguousarray(state[state_name])
+            args.append(Arg("array", value=value, initial=value.copy()))
         if layer.uses_frame_index:
             args.append(Arg("t"))
         for value in layer.constants(node.params, context):

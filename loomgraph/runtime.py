@@ -11,6 +11,7 @@ import itertools
 import signal
 import threading
 import time
+import weakref
 from typing import Any, Callable, Iterable, Mapping
 
 import numpy as np
@@ -130,15 +131,62 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
     for name in probes:
         graph.resolve_probe(name)
         records[f"probe:{name}"] = name
-    plan = build_plan(graph, context, records)
+    key = (float(fps), tuple(size), tuple(records.items()), mode, bool(fuse), parallel)
+    plan, executor = _acquire(graph, key, context, records, mode, fuse, parallel)
+    try:
+        return _run(graph, plan, executor, stream, records, probes, fps, source, total, progress,
+                    on_chunk, stop_on_interrupt)
+    finally:
+        _release(graph, key, plan, executor)
 
+
+# Bound plans and their executors are kept per graph object for the next run on the same
+# frame size, so that running a graph many times on short clips does not rebuild them.
+_POOL_LOCK = threading.Lock()
+_POOLS: dict[int, dict] = {}    # id(graph) -> {key: [(plan, executor), ...]}; see _pool()
+POOL_MAX_BYTES = 64 * 2**20     # only plans whose buffers are smaller than this are kept
+POOL_PER_KEY = 2
+
+
+def _pool(graph: Graph) -> dict:
+    """The idle plans of one graph object (dropped when the graph is garbage-collected)."""
+    pool = _POOLS.get(id(graph))
+    if pool is None:
+        pool = _POOLS[id(graph)] = {}
+        weakref.finalize(graph, _POOLS.pop, id(graph), None)
+    return pool
+
+
+def _acquire(graph: Graph, key, context, records, mode, fuse, parallel):
+    with _POOL_LOCK:
+        idle = _pool(graph).get(key)
+        if idle:
+            plan, executor = idle.pop()
+            plan.reset()
+            return plan, executor
+    plan = build_plan(graph, context, records)
     from . import compiler, interpreter
     if mode == "compiled" and compiler.can_compile(plan):
         executor = compiler.compile_plan(plan, fuse=fuse, parallel=parallel)
     else:
         jit = mode != "python"
+
         def executor(chunks, t0):
             return interpreter.run_chunk(plan, chunks, t0, jit=jit)
+    return plan, executor
+
+
+def _release(graph: Graph, key, plan, executor) -> None:
+    if plan.nbytes > POOL_MAX_BYTES:
+        return
+    with _POOL_LOCK:
+        idle = _pool(graph).setdefault(key, [])
+        if len(idle) < POOL_PER_KEY:
+            idle.append((plan, executor))
+
+
+def _run(graph, plan, executor, stream, records, probes, fps, source, total, progress, on_chunk,
+         stop_on_interrupt) -> Result:
 
     bar = None
     if progress:
@@ -183,6 +231,7 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
                     probes=probe_values, alarm_frame=alarm_frame, source=source,
                     params=_node_params(graph), thresholds=_thresholds(graph), elapsed_s=elapsed)
     result.interrupted = interrupted
+    result.parallel = bool(getattr(executor, "parallel", False))
     return result
 
 

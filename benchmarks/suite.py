@@ -1,0 +1,231 @@
+"""The measurements behind ``loomgraph bench``.
+
+For each graph the suite builds one input clip in memory (a built-in stimulus,
+a video, or a dimmed photograph for colour graphs), warms the graph up (so the
+compiled loop is loaded from the cache, not timed) and then, ``repeat`` times
+in turn, times ``Graph.run`` on the whole clip and each yardstick of the same
+model on the same frames.  The best of the repeats is reported, which on a
+shared machine is the closest to an idle core.  Single-threaded runs are
+timed in the CPU time of the running thread, parallel ones (and OpenCV, which
+threads itself) in wall time.  Ratios are taken between numbers measured in
+the same run.
+
+Yardsticks: TPM-shaped graphs get the plain-numpy and the hand-fused Numba
+versions (:mod:`benchmarks.tpm_numpy`, :mod:`benchmarks.tpm_fused`);
+dark adaptation gets OpenCV's CLAHE on the same images
+(:mod:`benchmarks.clahe`).  The thesis' MATLAB timings (MODELS.md §6) are the
+last column.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from loomgraph.errors import ParameterError
+
+from . import clahe, tpm_fused, tpm_numpy
+from .tpm_params import is_tpm, tpm_params
+
+# The thesis' MATLAB timings on a 1.8 GHz i5 laptop (MODELS.md §6), in ms per frame/image.
+THESIS_MS = {"tpm": (3.6, "TPM, 96×128"), "dlmce": (11.6, "DLMCE"),
+             "dim_light_lgmd": (11.6, "DLMCE alone"),
+             "dark_adaptation": (1180.0, "per image, mean of 1280×960 and 4000×3000")}
+DEFAULT_INPUTS = {"dim_light_lgmd": "stimulus:dim_looming:photons=50",
+                  "dlmce": "stimulus:dim_looming:photons=50"}
+DEFAULT_SIZES = {"dark_adaptation": (3000, 4000)}
+NUMPY_MAX_FRAMES = 300       # the numpy yardstick is slow: it runs on at most this many
+
+
+@dataclass
+class Measurement:
+    graph: str
+    size: tuple[int, int]
+    frames: int
+    seconds: float                       # best Graph.run time for all frames
+    parallel: bool
+    yardsticks: dict[str, float] = field(default_factory=dict)   # name -> seconds per frame
+    thesis_ms: float | None = None
+    thesis_note: str = ""
+
+    @property
+    def ms(self) -> float:
+        return 1e3 * self.seconds / self.frames
+
+    @property
+    def fps(self) -> float:
+        return self.frames / self.seconds
+
+    def ratio(self, name: str) -> float | None:
+        """Yardstick time over graph time (> 1: the graph is faster)."""
+        per_frame = self.yardsticks.get(name)
+        return None if per_frame is None else per_frame * 1e3 / self.ms
+
+
+def _thesis(graph) -> tuple[float | None, str]:
+    for key in (graph.name, Path(str(graph.file)).stem):
+        if key in THESIS_MS:
+            return THESIS_MS[key]
+    if is_tpm(graph):
+        return THESIS_MS["tpm"]
+    return None, ""
+
+
+def _cycle(frames: np.ndarray, n: int) -> np.ndarray:
+    """``n`` frames: the clip repeated as often as needed."""
+    if len(frames) >= n:
+        return np.ascontiguousarray(frames[:n])
+    return np.ascontiguousarray(frames[np.arange(n) % len(frames)])
+
+
+def clip_for(graph, size: tuple[int, int], n: int, spec: str | None) -> np.ndarray:
+    """The benchmark input: (n, H, W) float32 for grey graphs, (n, H, W, 3) uint8 for colour."""
+    from loomgraph.cli import open_input
+    from loomgraph.media import preprocess
+    kind = next(iter(graph.inputs.values())).kind
+    if kind == "rgb" and spec is None:
+        return np.broadcast_to(dim_photograph(size), (n, *size, 3))
+    spec = spec or DEFAULT_INPUTS.get(graph.name, "stimulus:panning")
+    if spec.startswith("stimulus:") and ":frames=" not in spec and "panning" in spec:
+        spec = spec + (",frames=" if spec.count(":") >= 2 else ":frames=") + str(min(n, 300))
+    source = open_input(spec, size, graph.fps)
+    frames = []
+    for frame in preprocess(iter(source), size=size, colour="rgb" if kind == "rgb" else "grey",
+                            source_name=source.name):
+        frames.append(frame)
+        if len(frames) == n:
+            break
+    clip = np.stack(frames)
+    if kind == "rgb":
+        clip = np.clip(clip + 0.5, 0, 255).astype(np.uint8)
+    return _cycle(clip, n)
+
+
+def dim_photograph(size: tuple[int, int]) -> np.ndarray:
+    """A colour photograph (scikit-image's astronaut) at ``size``, dimmed to a quarter."""
+    import cv2
+    from skimage import data
+    image = cv2.resize(data.astronaut(), (size[1], size[0]), interpolation=cv2.INTER_LINEAR)
+    return (image.astype(np.float32) * 0.25).astype(np.uint8)
+
+
+def yardsticks_for(graph, context) -> dict[str, Callable[[np.ndarray], object]]:
+    """The other implementations of the graph's model, each a function of the frames."""
+    if is_tpm(graph):
+        p = tpm_params(graph, context)
+        return {"numpy": lambda f: tpm_numpy.run(f, p), "fused": lambda f: tpm_fused.run(f, p)}
+    kinds = [node.layer.name for node in graph.nodes.values()]
+    if kinds == ["dark_adaptation"]:
+        return {"clahe": clahe.run}
+    return {}
+
+
+def measure(graph, *, size: tuple[int, int] | None = None, frames: int | None = None,
+            spec: str | None = None, repeat: int = 5, parallel: bool | None = None,
+            yardsticks: bool = True, log=None) -> Measurement:
+    """Time ``Graph.run`` on a clip, with the model's yardsticks side by side."""
+    size = tuple(size or graph.size or DEFAULT_SIZES.get(graph.name) or (96, 128))
+    n = frames or default_frames(size)
+    if n < 1 or repeat < 1:
+        raise ParameterError("--frames and --repeat must be at least 1")
+    clip = clip_for(graph, size, n, spec)
+    context = graph.context(fps=graph.fps, size=size)
+    others = yardsticks_for(graph, context) if yardsticks else {}
+    first = graph.run(clip[:min(n, 3)], fps=graph.fps, size=size, parallel=parallel)
+    first_parallel = bool(getattr(first, "parallel", False))
+    del first
+    for run in others.values():
+        run(clip[:min(n, 3)])
+    best = float("inf")
+    best_other = {name: float("inf") for name in others}
+    single = _single_threaded(graph, first_parallel)
+    for r in range(repeat):
+        clock = time.thread_time if single else time.perf_counter
+        start = clock()
+        result = graph.run(clip, fps=graph.fps, size=size, parallel=parallel)
+        best = min(best, clock() - start)
+        del result
+        for name, run in others.items():
+            part = clip[:NUMPY_MAX_FRAMES] if name == "numpy" else clip
+            clock = time.thread_time if name in SINGLE_THREADED else time.perf_counter
+            start = clock()
+            run(part)
+            best_other[name] = min(best_other[name], (clock() - start) / len(part))
+        if log:
+            log(f"  {graph.name}: repeat {r + 1}/{repeat}: {1e3 * best / n:.3f} ms/frame")
+    thesis_ms, note = _thesis(graph)
+    return Measurement(graph=graph.name, size=size, frames=n, seconds=best,
+                       parallel=first_parallel, yardsticks=best_other, thesis_ms=thesis_ms,
+                       thesis_note=note)
+
+
+SINGLE_THREADED = ("numpy", "fused")
+
+
+def _single_threaded(graph, parallel: bool) -> bool:
+    """True if a run uses one thread only: every kernel compiled, no parallel loop.
+
+    Single-threaded work is timed in CPU time of the thread (``time.thread_time``),
+    which on a machine shared with other jobs is what an idle core would take;
+    anything that may use several threads (parallel loops, OpenCV) in wall time."""
+    return not parallel and all(node.layer.is_jitted() for node in graph.nodes.values())
+
+
+def default_frames(size: tuple[int, int]) -> int:
+    """About 5·10⁷ pixels per timed run, between 10 and 2000 frames."""
+    return int(max(10, min(2000, 5e7 // (size[0] * size[1]))))
+
+
+COLUMNS = ("graph", "size", "frames", "cores", "fps", "ms/frame", "numpy ms", "×numpy",
+           "fused ms", "graph/fused", "other ms", "×other", "thesis ms", "×thesis")
+
+
+def row(m: Measurement, cores: int) -> list[str]:
+    def num(v, fmt):
+        return "—" if v is None else format(v, fmt)
+
+    numpy_ms = m.yardsticks.get("numpy")
+    fused_ms = m.yardsticks.get("fused")
+    other = next(((k, v) for k, v in m.yardsticks.items() if k not in ("numpy", "fused")), None)
+    fused_ratio = None if fused_ms is None else m.ms / (fused_ms * 1e3)
+    return [m.graph, f"{m.size[0]}x{m.size[1]}", str(m.frames), str(cores if m.parallel else 1),
+            f"{m.fps:.1f}", f"{m.ms:.4f}",
+            num(None if numpy_ms is None else numpy_ms * 1e3, ".4f"), num(m.ratio("numpy"), ".1f"),
+            num(None if fused_ms is None else fused_ms * 1e3, ".4f"), num(fused_ratio, ".2f"),
+            "—" if other is None else f"{other[0]} {other[1] * 1e3:.2f}",
+            "—" if other is None else f"{m.ratio(other[0]):.2f}",
+            num(m.thesis_ms, ".1f"), num(None if m.thesis_ms is None else m.thesis_ms / m.ms, ".0f")]
+
+
+def table(measurements: list[Measurement], cores: int, markdown: bool = False) -> str:
+    rows = [list(COLUMNS)] + [row(m, cores) for m in measurements]
+    if markdown:
+        lines = ["| " + " | ".join(rows[0]) + " |", "|" + "---|" * len(COLUMNS)]
+        lines += ["| " + " | ".join(r) + " |" for r in rows[1:]]
+        return "\n".join(lines)
+    widths = [max(len(r[i]) for r in rows) for i in range(len(COLUMNS))]
+    return "\n".join("  ".join(c.rjust(w) if i > 0 else c.ljust(w)
+                               for i, (c, w) in enumerate(zip(r, widths))) for r in rows)
+
+
+def machine() -> str:
+    """nproc and the CPU model, for the record."""
+    import os
+    model = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    load = ""
+    try:
+        load = ", load average " + " ".join(f"{v:.2f}" for v in os.getloadavg())
+    except OSError:
+        pass
+    return f"{os.cpu_count()} × {model}{load}"

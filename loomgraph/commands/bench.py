@@ -1,0 +1,59 @@
+"""``loomgraph bench [GRAPH…] [--size HxW] [--frames N]``: speed against numpy, hand-fused Numba
+and the thesis."""
+
+from __future__ import annotations
+
+import sys
+
+DEFAULT_GRAPHS = ("tpm", "dim_light_lgmd", "dlmce", "dark_adaptation")
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "bench", help="frames/s of graphs, side by side with numpy, hand-fused Numba and the thesis")
+    p.add_argument("graph", nargs="*", help=f"graph files or names (default: {' '.join(DEFAULT_GRAPHS)}"
+                   " where present)")
+    p.add_argument("--size", help="frame size HxW (default: the graph's; 3000x4000 for "
+                   "dark_adaptation)")
+    p.add_argument("--frames", type=int, help="frames per timed run (default: about 5e7 pixels, "
+                   "10..2000)")
+    p.add_argument("--input", help="input clip: video, .npy, or stimulus:NAME[:k=v,...] (default: "
+                   "stimulus:panning; dim-light graphs: stimulus:dim_looming:photons=50; colour "
+                   "graphs: a dimmed photograph)")
+    p.add_argument("--repeat", type=int, default=5, help="timed runs; the best counts (default 5)")
+    p.add_argument("--serial", action="store_true", help="one core only (no parallel loops)")
+    p.add_argument("--no-yardsticks", action="store_true", help="time the graphs only")
+    p.add_argument("--markdown", action="store_true", help="print the table as markdown")
+    p.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                   help="override a parameter (repeatable)")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    import numba
+
+    from benchmarks import suite
+
+    from .. import load
+    from ..cli import REPO_GRAPHS, graph_path, parse_sets, parse_size
+    from ..errors import ParameterError
+    names = args.graph or [g for g in DEFAULT_GRAPHS if (REPO_GRAPHS / f"{g}.yaml").exists()]
+    size = parse_size(args.size)
+    if args.frames is not None and args.frames < 1:
+        raise ParameterError(f"--frames {args.frames}: give at least 1")
+    if args.repeat < 1:
+        raise ParameterError(f"--repeat {args.repeat}: give at least 1")
+    cores = 1 if args.serial else numba.config.NUMBA_NUM_THREADS
+    log = (lambda text: print(text, file=sys.stderr)) if sys.stderr.isatty() else None
+    results = []
+    for name in names:
+        graph = load(graph_path(name), overrides=parse_sets(args.set))
+        results.append(suite.measure(graph, size=size, frames=args.frames, spec=args.input,
+                                     repeat=args.repeat, parallel=False if args.serial else None,
+                                     yardsticks=not args.no_yardsticks, log=log))
+    print(f"machine: {suite.machine()}; numba threads: {cores}")
+    print(suite.table(results, cores, markdown=args.markdown))
+    print("×numpy, ×other: their time / the graph's (> 1: the graph is faster); graph/fused: the "
+          "graph's time / the hand-fused loop's (the framework's overhead); ×thesis: the thesis' "
+          "MATLAB ms per frame / the graph's.")
+    return 0

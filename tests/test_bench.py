@@ -1,0 +1,88 @@
+"""`loomgraph bench` and its yardsticks: they compute the graph's numbers, and the command
+prints its columns.  Speed itself is measured by the command (benchmarks/RESULTS.md), not here."""
+
+import numpy as np
+import pytest
+
+import loomgraph
+from benchmarks import clahe, suite, tpm_fused, tpm_numpy
+from benchmarks.tpm_params import is_tpm, tpm_params
+from loomgraph.cli import main
+from loomgraph.stimuli import generate
+
+from .conftest import GRAPHS
+
+
+@pytest.fixture(scope="module")
+def clip():
+    frames = generate("panning", {"frames": 24}, size=(24, 32))
+    looming = generate("looming", {"approach_frames": 20, "leading_frames": 2}, size=(24, 32))
+    return np.concatenate([frames, looming])
+
+
+@pytest.mark.parametrize("name, overrides", [
+    ("tpm", {}), ("tpm_no_competition", {}),
+    ("tpm", {"photoreceptor.n_p": 2, "summation.w_i": 0.5}),
+    ("tpm", {"ffi.enabled": True, "ffi.threshold": 3, "nmp.activation": "sigmoid"})])
+def test_yardsticks_compute_the_graphs_numbers(clip, name, overrides):
+    overrides = {k.replace("summation.", "sum_on."): v for k, v in overrides.items()}
+    graph = loomgraph.load(GRAPHS / f"{name}.yaml")
+    if "sum_on.w_i" in overrides:
+        overrides["sum_off.w_i"] = overrides["sum_on.w_i"]
+    graph = graph.with_params(overrides)
+    result = graph.run(clip, fps=30, size=(24, 32))
+    p = tpm_params(graph, graph.context(fps=30, size=(24, 32)))
+    fused = tpm_fused.run(clip, p)
+    plain = tpm_numpy.run(clip, p)
+    for key in tpm_fused.OUTPUTS:
+        # the hand-fused loop takes every sum in the layers' order: the same bits
+        np.testing.assert_array_equal(fused[key], result.outputs[key], err_msg=key)
+        # numpy sums in its own order: the same numbers to rounding
+        np.testing.assert_allclose(plain[key].astype(float), result.outputs[key].astype(float),
+                                   rtol=1e-5, atol=1e-6, err_msg=key)
+
+
+def test_only_tpm_shaped_graphs_get_the_tpm_yardsticks():
+    assert is_tpm(loomgraph.load(GRAPHS / "tpm.yaml"))
+    assert not is_tpm(loomgraph.load(GRAPHS / "tpm_no_denoise.yaml"))
+    with pytest.raises(loomgraph.LoomgraphError, match="not TPM-shaped"):
+        graph = loomgraph.load(GRAPHS / "tpm_no_denoise.yaml")
+        tpm_params(graph, graph.context())
+
+
+def test_clahe_yardstick_keeps_the_image_shape():
+    image = suite.dim_photograph((40, 60))
+    out = clahe.enhance(image)
+    assert out.shape == image.shape and out.dtype == np.uint8
+    assert out.mean() > image.mean()
+
+
+def test_bench_prints_the_columns(capsys):
+    status = main(["bench", "tpm", "--size", "24x32", "--frames", "12", "--repeat", "1"])
+    out = capsys.readouterr().out
+    assert status == 0
+    lines = out.splitlines()
+    header = next(line for line in lines if line.startswith("graph"))
+    for column in ("fps", "ms/frame", "×numpy", "graph/fused", "thesis ms", "×thesis"):
+        assert column in header
+    row = next(line for line in lines if line.startswith("tpm "))
+    cells = row.split()
+    assert cells[1] == "24x32" and cells[2] == "12"
+    assert float(cells[4]) > 0 and cells[-2] == "3.6"
+    assert out.splitlines()[0].startswith("machine: ")
+
+
+def test_bench_markdown_and_a_graph_without_yardsticks(capsys):
+    status = main(["bench", "rind_bramwell", "--size", "24x32", "--frames", "5", "--repeat", "1",
+                   "--markdown", "--serial"])
+    out = capsys.readouterr().out
+    assert status == 0
+    row = next(line for line in out.splitlines() if line.startswith("| rind_bramwell"))
+    assert row.count("—") >= 4
+
+
+def test_bench_errors_are_one_line(capsys):
+    assert main(["bench", "tpm", "--frames", "0"]) == 2
+    assert main(["bench", "no_such_graph"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("loomgraph: error:") == 2 and "Traceback" not in err
