@@ -5,26 +5,13 @@ Each function returns PNG bytes.
 
 from __future__ import annotations
 
-import io
 import math
 from typing import Any, Sequence
 
+from ..figures import figure, png
+
 MAX_CURVES = 12          # per panel: more curves stop being readable
 MAX_BARS = 40
-
-
-def _figure(width: float, height: float):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def _png(fig) -> bytes:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png")
-    return buffer.getvalue()
 
 
 def nmp_curves(title: str, panels: dict[str, list[dict[str, Any]]],
@@ -36,7 +23,7 @@ def nmp_curves(title: str, panels: dict[str, list[dict[str, Any]]],
     n = max(1, len(panels))
     cols = min(3, n)
     rows = math.ceil(n / cols)
-    fig = _figure(4.2 * cols, 3.0 * rows)
+    fig = figure(4.2 * cols, 3.0 * rows)
     axes = fig.subplots(rows, cols, squeeze=False)
     from matplotlib import colormaps
     for ax in axes.flat[n:]:
@@ -63,7 +50,7 @@ def nmp_curves(title: str, panels: dict[str, list[dict[str, Any]]],
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper left")
     fig.suptitle(title + "  (▼ alarm frame)", fontsize=11)
-    return _png(fig)
+    return png(fig)
 
 
 def ablation_bars(title: str, groups: Sequence[dict[str, Any]], metrics: Sequence[str]) -> bytes:
@@ -74,7 +61,7 @@ def ablation_bars(title: str, groups: Sequence[dict[str, Any]], metrics: Sequenc
     alarm = "alarm_frame" in metrics and any(g.get("alarm_frame") is not None for g in groups)
     panels = int(bool(rates)) + int(alarm) or 1
     width = max(5.0, 0.55 * len(groups) * max(1, len(rates)) + 2)
-    fig = _figure(min(width, 16), 3.2 * panels)
+    fig = figure(min(width, 16), 3.2 * panels)
     axes = fig.subplots(panels, 1, squeeze=False)[:, 0]
     labels = [g["label"] for g in groups]
     x = list(range(len(groups)))
@@ -102,7 +89,7 @@ def ablation_bars(title: str, groups: Sequence[dict[str, Any]], metrics: Sequenc
         ax.set_xticks(x, labels, rotation=30, ha="right", fontsize=8)
         ax.grid(axis="y", alpha=0.3)
     fig.suptitle(title, fontsize=11)
-    return _png(fig)
+    return png(fig)
 
 
 def trends(title: str, key: str, panels: dict[str, dict[str, list[tuple[float, float | None]]]]) -> bytes:
@@ -114,7 +101,7 @@ def trends(title: str, key: str, panels: dict[str, dict[str, list[tuple[float, f
     n = max(1, len(panels))
     cols = min(3, n)
     rows = math.ceil(n / cols)
-    fig = _figure(4.6 * cols, 3.3 * rows)
+    fig = figure(4.6 * cols, 3.3 * rows)
     axes = fig.subplots(rows, cols, squeeze=False)
     for ax in axes.flat[n:]:
         ax.set_visible(False)
@@ -137,13 +124,13 @@ def trends(title: str, key: str, panels: dict[str, dict[str, list[tuple[float, f
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.suptitle(title, fontsize=11)
-    return _png(fig)
+    return png(fig)
 
 
 def tuning_scatter(title: str, points: Sequence[tuple[float | None, float | None, str]],
                    chosen: str | None, objective: str) -> bytes:
     """The objective of every parameter point on the training set against the holdout."""
-    fig = _figure(5.0, 4.0)
+    fig = figure(5.0, 4.0)
     ax = fig.subplots()
     xs = [p[0] for p in points if p[0] is not None and p[1] is not None]
     ys = [p[1] for p in points if p[0] is not None and p[1] is not None]
@@ -159,4 +146,4 @@ def tuning_scatter(title: str, points: Sequence[tuple[float | None, float | None
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     ax.set_title(title, fontsize=10)
-    return _png(fig)
+    return png(fig)

@@ -8,10 +8,10 @@ competition model with G layers) and Rind & Bramwell's four-layer network.
 from __future__ import annotations
 
 import functools
-import io
 from pathlib import Path
 
 import numpy as np
+from ..figures import figure, png, thesis_note  # noqa: F401 (re-exported to sections)
 
 GRAPHS = Path(__file__).resolve().parents[2] / "graphs"
 
@@ -57,25 +57,6 @@ def spike_threshold(label: str) -> float | None:
     graph = model(label)
     node = graph.nodes.get("spiking")
     return float(node.params.threshold) if node is not None else None
-
-
-def figure(width: float, height: float):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    return buf.getvalue()
-
-
-def thesis_note(fig, text: str) -> None:
-    """Print the thesis' figure (its reported finding) beside the measured one."""
-    fig.supxlabel("Thesis: " + text, fontsize=8, color="0.25", wrap=True)
 
 
 def frame_text(frame: int | None) -> str:

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import functools
-import io
 from pathlib import Path
 
 import numpy as np
+from ..figures import figure, png  # noqa: F401 (re-exported to sections)
 
 GRAPHS = Path(__file__).resolve().parents[2] / "graphs"
 
@@ -16,20 +16,6 @@ def graph(path: str):
     """A loaded graph by path relative to graphs/ (``of_e``, ``combos/td_lime``)."""
     import loomgraph
     return loomgraph.load(GRAPHS / f"{path}.yaml")
-
-
-def figure(width: float, height: float):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    return buf.getvalue()
 
 
 def paired_bars(ax, labels, measured, thesis, *, ylabel: str, title: str) -> None:

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import functools
-import io
 import os
 import time
 from pathlib import Path
 
 import numpy as np
+from ..figures import figure, png, thesis_note  # noqa: F401 (re-exported to sections)
+from ._chapter3 import frame_text  # noqa: F401 (re-exported to sections)
 
 GRAPHS = Path(__file__).resolve().parents[2] / "graphs"
 THESIS_SIZE = (96, 128)
@@ -84,27 +85,6 @@ def timed(fn, *args, repeat: int = 1):
     return out, best
 
 
-def figure(width: float, height: float):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    return buf.getvalue()
-
-
-def thesis_note(fig, text: str) -> None:
-    """Print the thesis' figure (its reported finding) beside the measured one."""
-    fig.supxlabel("Thesis: " + text, fontsize=8, color="0.25", wrap=True)
-
-
-def frame_text(frame: int | None) -> str:
-    return "–" if frame is None else str(frame)
 
 
 # --------------------------------------------------------------------------- chapter 5 data
