@@ -64,21 +64,68 @@ def open_input(spec: str, size, fps):
 
 
 def cmd_run(args) -> int:
-    from . import load
-    from .output import write_result
+    """Run a graph on a file, stimulus, camera, device or stream.
+
+    Live inputs (``camera:N``, ``/dev/videoN``, stream URLs, or any video with
+    ``--live``) and ``--realtime`` runs process each frame as it arrives: alarm
+    onsets are printed and appended to ``alarms.log`` the moment their frame is
+    done, and each frame's latency goes to ``latency.csv``.  Ctrl-C stops any run
+    cleanly: the results so far are written, and the exit status is 130."""
+    from . import load, live
+    from .output import atomic_write_text, write_result
     graph = load(graph_path(args.graph), overrides=parse_sets(args.set))
     size = parse_size(args.size) or graph.size
-    source = open_input(args.input, size, args.fps or graph.fps)
-    result = graph.run(source, fps=args.fps, size=size, probes=args.probe, mode=args.mode,
-                       progress=not args.quiet and sys.stderr.isatty())
-    files = write_result(result, args.out, plot=not args.no_plot)
+    streaming = args.live or args.realtime or live.is_live(args.input)
+    if args.live or live.is_live(args.input):
+        source = live.open_capture(args.input)
+    else:
+        source = open_input(args.input, size, args.fps or graph.fps)
+    fps = args.fps or source.fps or graph.fps
+    alarms = None
+    if args.realtime:
+        source = live.pace(source, fps)
+    out = Path(args.out)
+    if streaming:
+        out.mkdir(parents=True, exist_ok=True)
+        log_path = out / "alarms.log"
+        log_path.unlink(missing_ok=True)
+        alarms = live.AlarmLog(source, fps, log_path=log_path)
+        _warm_up(graph, source, size, fps, args)
+        print(f"{graph.name}: reading {source.name} as it comes (Ctrl-C to stop)", flush=True)
+    result = graph.run(source, fps=fps, size=size, probes=args.probe, mode=args.mode,
+                       progress=not streaming and not args.quiet and sys.stderr.isatty(),
+                       chunk=1 if streaming else 256, on_chunk=alarms, stop_on_interrupt=True)
+    files = write_result(result, out, plot=not args.no_plot)
+    if alarms is not None:
+        files["latency"] = out / "latency.csv"
+        atomic_write_text(files["latency"], alarms.csv())
+        if alarms.onsets:
+            files["alarms"] = out / "alarms.log"
     rate = result.frames / result.elapsed_s if result.elapsed_s else float("nan")
     alarm = "none" if result.alarm_frame is None else f"frame {result.alarm_frame}"
     print(f"{graph.name} on {result.source}: {result.frames} frames at {result.fps:g} fps, "
           f"alarm: {alarm} ({rate:.0f} frames/s incl. decoding)")
+    if alarms is not None:
+        print(alarms.summary())
     for kind, path in files.items():
         print(f"  {kind}: {path}")
+    if getattr(result, "interrupted", False):
+        print(f"interrupted: stopped after {result.frames} frames; the results so far are "
+              "written", file=sys.stderr)
+        return 130
     return 0
+
+
+def _warm_up(graph, source, size, fps, args) -> None:
+    """Bind and load the compiled loop before the first live frame arrives."""
+    import numpy as np
+    size = size or (getattr(source, "height", None), getattr(source, "width", None))
+    if None in size:
+        return
+    kind = next(iter(graph.inputs.values())).kind
+    shape = (1, *size, 3) if kind == "rgb" else (1, *size)
+    graph.run(np.zeros(shape, np.float32), fps=fps, size=size, probes=args.probe, mode=args.mode,
+              chunk=1)
 
 
 def cmd_demo(args) -> int:
@@ -124,7 +171,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("run", help="run a graph on a video, image folder, array or stimulus")
     r.add_argument("graph", help="graph file (or a name in graphs/, e.g. tpm)")
-    r.add_argument("input", help="video, image folder, .npy/.npz, or stimulus:NAME[:k=v,...]")
+    r.add_argument("input", help="video, image folder, .npy/.npz, stimulus:NAME[:k=v,...], "
+                   "camera:N, /dev/videoN or a stream URL")
     r.add_argument("--fps", type=float, help="frame rate (default: the video's, else the graph's)")
     r.add_argument("--size", help="processing size HxW (default: the graph's)")
     r.add_argument("--out", default="out", help="output folder (default: out)")
@@ -136,6 +184,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="executor: one compiled loop (default), or node by node for debugging")
     r.add_argument("--no-plot", action="store_true", help="do not write nmp.png")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--realtime", action="store_true",
+                   help="release the frames at the input's frame rate, as a camera would")
+    r.add_argument("--live", action="store_true",
+                   help="read INPUT through OpenCV's VideoCapture as it comes (implied for "
+                        "camera:N, /dev/videoN and stream URLs)")
     r.set_defaults(func=cmd_run)
 
     d = sub.add_parser("demo", help="run TPM on a built-in looming stimulus and plot it")
