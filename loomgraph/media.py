@@ -526,6 +526,9 @@ def _preprocess(frames: Iterable[np.ndarray], target: tuple[int, int] | None, mo
             if not np.isfinite(frame).all():
                 raise InputError(f"{where} contains NaN or infinite values; replace them "
                                  f"(e.g. numpy.nan_to_num) before running")
+            if _beyond_float32(frame):
+                raise InputError(f"{where} holds values beyond the float32 range "
+                                 f"(|x| > {_FLOAT32_MAX:.3g}); frames are grey levels 0..255")
             if index == 0:
                 peak = float(np.max(frame))
                 if 0.0 < peak <= 1.0 and float(np.min(frame)) >= 0.0:
@@ -546,6 +549,14 @@ def _preprocess(frames: Iterable[np.ndarray], target: tuple[int, int] | None, mo
         yield np.ascontiguousarray(image, dtype=np.float32)
     if count == 0:
         raise InputError(f"{source_name} contains no frames; give an input with at least one frame")
+
+
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+
+
+def _beyond_float32(frame: np.ndarray) -> bool:
+    """True when a finite float64 frame would overflow to inf as float32 (fuzzing found it)."""
+    return frame.dtype.itemsize > 4 and bool(np.abs(frame).max() > _FLOAT32_MAX)
 
 
 def preprocess_blocks(array: np.ndarray, *, size: tuple[int, int] | None, colour: str = "grey",
@@ -582,6 +593,12 @@ def preprocess_blocks(array: np.ndarray, *, size: tuple[int, int] | None, colour
                 index = start + int(np.flatnonzero(~finite)[0])
                 raise InputError(f"{source_name}: frame {index} contains NaN or infinite values; "
                                  f"replace them (e.g. numpy.nan_to_num) before running")
+            if chunk.dtype.itemsize > 4:
+                beyond = [i for i, frame in enumerate(chunk) if _beyond_float32(frame)]
+                if beyond:
+                    raise InputError(f"{source_name}: frame {start + beyond[0]} holds values "
+                                     f"beyond the float32 range (|x| > {_FLOAT32_MAX:.3g}); "
+                                     f"frames are grey levels 0..255")
             if start == 0:
                 first = chunk[0]
                 peak = float(np.max(first))
