@@ -47,6 +47,7 @@ one-line message that names the input and says how to fix it.
 from __future__ import annotations
 
 import os
+import stat
 import warnings
 import zipfile
 import zlib
@@ -147,6 +148,7 @@ def open_source(spec: str | os.PathLike | np.ndarray, *, stimulus_size=(96, 128)
             f"{path}: unsupported input type '{suffix or '(no extension)'}'; use a video "
             f"({' '.join(VIDEO_EXTENSIONS)}), a folder of images ({' '.join(IMAGE_EXTENSIONS)}), "
             f"an array file (.npy .npz) or '{STIMULUS_PREFIX}NAME'{hint}")
+    _check_regular(path)
     _check_readable(path)
     if suffix == ".npy":
         return _npy_source(path)
@@ -169,9 +171,24 @@ def video_fps(path: str | os.PathLike) -> float | None:
         return None
     if not p.exists():
         raise InputError(f"{p}: no such file or folder; check the path")
+    _check_regular(p)
     _check_readable(p)
     fps, _ = _probe_video(p)
     return fps
+
+
+def _check_regular(path: Path) -> None:
+    """Refuse FIFOs, sockets and devices: opening a FIFO blocks until a writer appears, and a
+    stream cannot be read twice (probe, then decode).  Fuzzing found the hang."""
+    try:
+        mode = path.stat().st_mode
+    except OSError as exc:
+        raise InputError(f"{path}: cannot open ({exc.strerror or exc}); check the path") from None
+    if not stat.S_ISREG(mode):
+        kind = "a FIFO" if stat.S_ISFIFO(mode) else "a socket" if stat.S_ISSOCK(mode) else \
+            "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "not a regular file"
+        raise InputError(f"{path}: is {kind}, not a regular file; save the frames to a video, "
+                         f"an image folder or an .npy/.npz file first")
 
 
 def _check_readable(path: Path) -> None:
@@ -272,6 +289,7 @@ def _read_image(path: Path) -> np.ndarray:
     """Read one image as RGB (colour) or 2-D (grey) uint8."""
     import cv2
 
+    _check_regular(path)
     image = cv2.imread(str(path), cv2.IMREAD_ANYCOLOR)
     if image is None:
         _check_readable(path)
