@@ -247,6 +247,11 @@ def _video_source(path: Path) -> FrameSource:
         except av.FFmpegError as exc:
             raise InputError(f"{path}: decoding failed at frame {index} ({_av_reason(exc)}); the "
                              f"file may be truncated or corrupt, re-encode or re-download it") from None
+        if n_frames and index < n_frames:
+            # a file cut short after its index (e.g. an interrupted download of a "faststart"
+            # MP4) decodes cleanly up to the cut: run on those frames, but say so
+            warnings.warn(f"{path}: decoded {index} of the {n_frames} frames the container "
+                          f"records; the file may be truncated", stacklevel=2)
 
     return FrameSource(str(path), fps, n_frames, frames)
 
