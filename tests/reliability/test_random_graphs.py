@@ -1,5 +1,6 @@
 """Property tests: random valid graphs over the registered (Numba) layers load, schedule and
-run, and the compiled loop, the node-by-node interpreter and the pure-Python kernels agree.
+run; the compiled loop and the node-by-node interpreter agree bit for bit, and the pure-Python
+kernels agree within float tolerance.
 
 See graphgen.py for how the graphs are drawn (port kinds matched from the registry, params
 within bounds, delays up to the schema's cap of 10,000 frames, legal cycles through delays).
@@ -29,9 +30,13 @@ def frames_for(kind, t, h, w, seed):
     return rng.uniform(0, 255, shape).astype(np.float32)
 
 
-def assert_agree(a, b, probes, rtol, atol):
+def assert_agree(a, b, probes, rtol=None, atol=None):
+    """Bit-identical when no tolerance is given (compiled vs interpreted: docs/reliability.md)."""
     for p in probes:
-        np.testing.assert_allclose(a.probes[p], b.probes[p], rtol=rtol, atol=atol, err_msg=p)
+        if rtol is None:
+            np.testing.assert_array_equal(a.probes[p], b.probes[p], err_msg=p)
+        else:
+            np.testing.assert_allclose(a.probes[p], b.probes[p], rtol=rtol, atol=atol, err_msg=p)
     assert a.alarm_frame == b.alarm_frame
 
 
@@ -48,7 +53,7 @@ def test_random_graphs_run_and_the_executors_agree(generated, t, h, w, seed):
     assert compiled.frames == t
     for p in probes:
         assert compiled.probes[p].shape[0] == t
-    assert_agree(compiled, stepwise, probes, rtol=1e-5, atol=1e-4)
+    assert_agree(compiled, stepwise, probes)
 
 
 @settings(SETTINGS, max_examples=max(5, EXAMPLES // 4))
