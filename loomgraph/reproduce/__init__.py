@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from ..errors import ParameterError, did_you_mean
+from ..errors import LoomgraphError, ParameterError, did_you_mean
 
 
 @dataclass(frozen=True)
@@ -111,7 +111,11 @@ def reproduce(chapter: str, options: Options, *, only: Iterable[str] = (), force
     if chapter not in known:
         raise ParameterError(f"unknown chapter {chapter!r}{did_you_mean(chapter, known)}")
     folder = Path(options.out_dir) / chapter
-    (folder / "sections").mkdir(parents=True, exist_ok=True)
+    try:
+        (folder / "sections").mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise LoomgraphError(f"{folder}: cannot create the output folder "
+                             f"({exc.strerror or exc}); choose another --out") from None
     only = list(only)
     parts = []
     for name in known[chapter]:
