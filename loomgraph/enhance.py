@@ -191,7 +191,7 @@ def enhance_path(src: str | os.PathLike, out: str | os.PathLike, graph=None, *,
                          f"({' '.join(VIDEO_EXTENSIONS)})")
     written = []
     for image_path, target in targets:
-        target.parent.mkdir(parents=True, exist_ok=True)
+        _make_parent(target)
         enhanced = to_uint8(_run(g, read_image(image_path)[None])[0])
         atomic_write_bytes(target, encode_image(target, enhanced))
         if log:
@@ -228,11 +228,15 @@ def enhance_video(src: Path, out: Path, graph, *, log=None) -> Path:
         out = out / f"{src.stem}_enhanced.mp4"
     if out.suffix.lower() not in VIDEO_EXTENSIONS:
         raise InputError(f"--out {out}: a video must be written as one of {' '.join(VIDEO_EXTENSIONS)}")
-    out.parent.mkdir(parents=True, exist_ok=True)
+    _make_parent(out)
     source = open_source(src)
     fps = source.fps or 30.0
     codec = {".webm": "libvpx-vp9", ".avi": "mpeg4"}.get(out.suffix.lower(), "libx264")
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.stem}.", suffix=out.suffix)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.stem}.", suffix=out.suffix)
+    except OSError as exc:
+        raise LoomgraphError(f"{out}: cannot write ({exc.strerror or exc}); choose an output "
+                             f"folder you can write to") from None
     os.close(fd)
     count = 0
     try:
@@ -257,6 +261,9 @@ def enhance_video(src: Path, out: Path, graph, *, log=None) -> Path:
     except av.FFmpegError as exc:
         raise LoomgraphError(f"{out}: cannot encode the video ({exc}); try another extension "
                              f"({' '.join(VIDEO_EXTENSIONS)})") from None
+    except OSError as exc:
+        raise LoomgraphError(f"{out}: cannot write ({exc.strerror or exc}); choose an output "
+                             f"folder you can write to") from None
     finally:
         if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
@@ -270,3 +277,12 @@ def enhance_frames(frames: Iterable[np.ndarray], graph=None, *, method: str | No
     """Enhance a sequence of frames in memory (a clip for a stateful graph); uint8 frames."""
     g = load_enhancement_graph(graph, method)
     return list(_enhanced_frames(g, list(frames), fps))
+
+
+def _make_parent(path: Path) -> None:
+    """Create the folder of an output file, or raise a one-line LoomgraphError."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise LoomgraphError(f"{path.parent}: cannot create the output folder "
+                             f"({exc.strerror or exc}); choose another --out") from None
