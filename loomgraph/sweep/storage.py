@@ -122,7 +122,7 @@ class Store:
     def read_json(self, path: Path) -> dict[str, Any] | None:
         try:
             return json.loads(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
+        except (FileNotFoundError, NotADirectoryError):   # NotADirectory: the folder is a file
             return None
 
     def read_result(self, task_id: str) -> dict[str, Any] | None:
