@@ -137,7 +137,10 @@ class Store:
             return []
         out = []
         for path in sorted(folder.glob("*.json"), key=lambda p: int(p.stem)):
-            record = self.read_json(path)
+            try:
+                record = self.read_json(path)
+            except ValueError:   # empty or cut short: the attempt died while recording itself
+                record = {"attempt": int(path.stem), "status": "started"}
             if record is not None:
                 out.append(record)
         return out
@@ -180,10 +183,15 @@ class Store:
             except FileExistsError:
                 n += 1
                 continue
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                json.dump({"attempt": n, **record}, fh)
-                fh.flush()
-                os.fsync(fh.fileno())
+            try:
+                with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                    json.dump({"attempt": n, **record}, fh)
+                    fh.flush()
+                    os.fsync(fh.fileno())
+            except OSError:   # e.g. the disk is full: leave no empty record behind
+                with contextlib.suppress(OSError):
+                    os.unlink(path)
+                raise
             return n
 
     def update_attempt(self, task_id: str, n: int, record: dict[str, Any]) -> None:
