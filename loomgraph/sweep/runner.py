@@ -132,6 +132,15 @@ def _execute(client, scheduler, sweep, store, todo, report, progress) -> None:
             except Exception as exc:  # the task never returned: KilledWorker, lost scheduler
                 row = _record_lost(store, task, report.run_id, exc)
             future.release()
+            if row.get("status") == "storage_error":
+                # the results folder cannot be written (e.g. the disk is full): stop, keep
+                # what has finished, and let a rerun do the rest
+                for other in futures:
+                    other.cancel()
+                raise LoomgraphError(
+                    f"{store.root}: cannot write the results ({row['error']}) after "
+                    f"{report.ok} of {len(todo)} tasks of this run finished; the finished "
+                    f"results are kept: free space and rerun the same command to do the rest")
             if row.get("status") == "ok":
                 report.ok += 1
                 report.reused += bool(row.get("reused"))

@@ -74,7 +74,19 @@ def worker_identity() -> dict[str, Any]:
 
 
 def execute_task(payload: dict[str, Any], out_dir: str, run_id: str) -> dict[str, Any]:
-    """Run one task (idempotently) and return its summary row."""
+    """Run one task (idempotently) and return its summary row.
+
+    A results folder that cannot be written (disk full, quota, read-only) is not a failure of
+    the task: the row comes back with status ``storage_error`` and the client stops the sweep.
+    """
+    try:
+        return _execute_task(payload, out_dir, run_id)
+    except OSError as exc:
+        return {"id": payload["id"], "status": "storage_error", "errno": exc.errno,
+                "error": f"{exc.strerror or exc}"}
+
+
+def _execute_task(payload: dict[str, Any], out_dir: str, run_id: str) -> dict[str, Any]:
     store = Store(out_dir)
     store.check_visible()
     tid = payload["id"]
