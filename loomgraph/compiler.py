@@ -4,10 +4,10 @@ In the manner of Brian2's standalone mode, the plan is turned into Python
 source for one ``@njit`` function that loops over a chunk of frames and runs
 every step in order, with the ring-buffer heads as local integers; no Python
 runs between frames.  Layers with a row form are fused into loops over bands
-of rows (:mod:`loomgraph.fusion`); on large frames the generated function is
-compiled with ``parallel=True`` and the bands of each loop run on all cores
-(``prange``).  Results do not depend on the band split, so the parallel and
-the serial function give the same numbers bit for bit.
+of rows (:mod:`loomgraph.fusion`).  On large frames the function is compiled
+with ``parallel=True`` in one of the ways of :mod:`loomgraph.parallel` (bands
+of rows, a pipeline of stages over frames, or independent frames), each giving
+the serial loop's numbers bit for bit.
 
 The source is written to a file in the cache folder (``LOOMGRAPH_CACHE_DIR``,
 default ``~/.cache/loomgraph``) named by a hash of the source and of the
@@ -33,6 +33,7 @@ import numba
 import numpy as np
 
 from . import fusion
+from . import parallel as parallel_mod
 from .plan import Plan
 
 _LOADED: dict[str, object] = {}
@@ -85,19 +86,41 @@ def band_count(height: int, width: int, parallel: bool) -> int:
 
 
 class _Source:
-    """Builds the argument list and the body of ``run_chunk``."""
+    """Builds the argument list and the body of ``run_chunk`` for one strategy.
 
-    def __init__(self, plan: Plan, parallel: bool):
+    ``kind``: ``serial`` or ``bands`` (one loop over the chunk's frames; ``bands``
+    runs the fused row loops' bands with ``prange``), ``pipeline`` (stage j of
+    the steps works on frame s − j; ``stages`` gives each step's stage) or
+    ``frames`` (the chunk's frames split among ``workers`` buffer sets)."""
+
+    def __init__(self, plan: Plan, steps, kind: str = "serial", stages=None, workers: int = 1):
         self.plan = plan
-        self.parallel = parallel
+        self.steps = steps
+        self.kind = kind
+        self.workers = workers
+        self.stages = list(stages) if stages else [0] * len(steps)
+        self.stage_of_call = {ci: st for step, st in zip(steps, self.stages)
+                              for ci in parallel_mod.step_calls(step)}
+        self.producer = {b.index: self.stage_of_call.get(ci, 0)
+                         for ci, c in enumerate(plan.calls) for b in c.outputs}
         self.arg_names: list[str] = []
         self.arg_values: list[object] = []
         self.call_args: list[list[str]] = []
+        self.slots: set[tuple[int, int]] = set()     # (buffer, offset) of plain rings
+        # A one-slot buffer needs no copy in or out: a graph input's slot is the input
+        # chunk's frame itself, and a recorded port's slot is its record of this frame.
+        self.alias: dict[int, str] = {}
+        for i, b in enumerate(plan.inputs):
+            if not b.ring:
+                self.alias[b.index] = f"x{i}"
+        for k, (buf, delay) in enumerate(plan.records.values()):
+            if not delay and not buf.ring and buf.index not in self.alias:
+                self.alias[buf.index] = f"r{k}"
         for ci, call in enumerate(plan.calls):
             parts = []
             for ai, arg in enumerate(call.args):
                 if arg.kind == "buf":
-                    parts.append(self.index(arg.buffer, arg.delay, arg.window))
+                    parts.append(self.index(arg.buffer, self.offset(ci, arg), arg.window))
                 elif arg.kind == "t":
                     parts.append("t")
                 else:
@@ -110,35 +133,39 @@ class _Source:
                 self.arg_values.append(call.part)
             self.call_args.append(parts)
 
-    @staticmethod
-    def slot(buf, delay: int) -> str:
+    def offset(self, ci: int, arg) -> int:
+        """How many slots behind its ring's head call ``ci`` reads ``arg``."""
+        gap = self.stage_of_call.get(ci, 0) - self.producer.get(arg.buffer.index, 0)
+        return arg.delay + gap
+
+    def buf(self, index: int) -> str:
+        return f"b{index}[part]" if self.kind == "frames" else f"b{index}"
+
+    def part(self, ci: int) -> str:
+        return f"p{ci}[part]" if self.kind == "frames" else f"p{ci}"
+
+    def slot(self, buf, offset: int) -> str:
         if not buf.ring:
             return "0"
         if buf.mirrored:
-            return f"h{buf.index}" if not delay else f"h{buf.index} + {delay}"
-        return f"h{buf.index}" if not delay else f"s{buf.index}_{delay}"
+            return f"h{buf.index}" if not offset else f"h{buf.index} + {offset}"
+        if offset:
+            self.slots.add((buf.index, offset))
+            return f"s{buf.index}_{offset}"
+        return f"h{buf.index}"
 
-    def index(self, buf, delay: int, window: int | None) -> str:
-        start = self.slot(buf, delay)
+    def index(self, buf, offset: int, window: int | None) -> str:
+        if buf.index in self.alias:                   # one slot: offset 0, window ≤ 1
+            name = self.alias[buf.index]
+            return f"{name}[i]" if window is None else f"{name}[i:i + {window}]"
+        start = self.slot(buf, offset)
         if window is None:
-            return f"b{buf.index}[{start}]"
-        return f"b{buf.index}[{start}:{start} + {window}]"
-
-    def delayed_slots(self) -> set[tuple[int, int]]:
-        """(buffer, delay) pairs of plain rings read with a delay: one local per frame."""
-        found = set()
-        for call in self.plan.calls:
-            for arg in call.args:
-                if arg.kind == "buf" and arg.delay and arg.buffer.ring and not arg.buffer.mirrored:
-                    found.add((arg.buffer.index, arg.delay))
-        for buf, delay in self.plan.records.values():
-            if delay and buf.ring and not buf.mirrored:
-                found.add((buf.index, delay))
-        return found
+            return f"{self.buf(buf.index)}[{start}]"
+        return f"{self.buf(buf.index)}[{start}:{start} + {window}]"
 
     def mirror_whole(self, bufs, indent: str) -> list[str]:
-        return [f"{indent}copy_frame(b{b.index}[h{b.index}], b{b.index}[h{b.index} + {b.depth}])"
-                for b in bufs if b.mirrored]
+        return [f"{indent}copy_frame({self.buf(b.index)}[h{b.index}], "
+                f"{self.buf(b.index)}[h{b.index} + {b.depth}])" for b in bufs if b.mirrored]
 
     def kernel_lines(self, ci: int, indent: str) -> list[str]:
         call = self.plan.calls[ci]
@@ -146,7 +173,7 @@ class _Source:
         return lines + self.mirror_whole(call.outputs, indent)
 
     def group_lines(self, group: fusion.Group, indent: str) -> list[str]:
-        loop = "prange" if self.parallel else "range"
+        loop = "prange" if self.kind == "bands" else "range"
         names = ", ".join(self.plan.calls[c].node for c, _ in group.passes)
         lines = [f"{indent}# rows: {names}",
                  f"{indent}for band in {loop}(nb):",
@@ -154,21 +181,59 @@ class _Source:
                  f"{indent}    y1 = ((band + 1) * height) // nb"]
         for ci, k in group.passes:
             call = self.plan.calls[ci]
-            lines.append(f"{indent}    R{ci}_{k}(y0, y1, p{ci}, {', '.join(self.call_args[ci])})")
+            lines.append(f"{indent}    R{ci}_{k}(y0, y1, {self.part(ci)}, "
+                         f"{', '.join(self.call_args[ci])})")
             if k == len(call.rows) - 1:
                 for b in fusion.row_outputs(call):
                     if b.mirrored:
-                        lines.append(f"{indent}    copy_rows(b{b.index}[h{b.index}], "
-                                     f"b{b.index}[h{b.index} + {b.depth}], y0, y1)")
+                        lines.append(f"{indent}    copy_rows({self.buf(b.index)}[h{b.index}], "
+                                     f"{self.buf(b.index)}[h{b.index} + {b.depth}], y0, y1)")
         for ci, k in group.finishes:
             call = self.plan.calls[ci]
-            lines.append(f"{indent}F{ci}_{k}(p{ci}, {', '.join(self.call_args[ci])})")
+            lines.append(f"{indent}F{ci}_{k}({self.part(ci)}, {', '.join(self.call_args[ci])})")
             if k == len(call.rows) - 1:
                 rows = {b.index for b in fusion.row_outputs(call)}
                 lines += self.mirror_whole([b for b in call.outputs if b.index not in rows], indent)
         return lines
 
-    def build(self, steps) -> str:
+    def frame_lines(self, stage: int | None, indent: str) -> list[str]:
+        """Input copy, the steps (of one stage) and the records of frame i."""
+        plan = self.plan
+        lines = []
+        if stage in (None, 0):
+            for i, b in enumerate(plan.inputs):
+                if b.index not in self.alias:
+                    lines.append(f"{indent}copy_frame(x{i}[i], "
+                                 f"{self.buf(b.index)}[{self.slot(b, 0)}])")
+                    lines += self.mirror_whole([b], indent)
+        for step, st in zip(self.steps, self.stages):
+            if stage is not None and st != stage:
+                continue
+            if isinstance(step, fusion.Kernel):
+                lines += self.kernel_lines(step.call, indent)
+            else:
+                lines += self.group_lines(step, indent)
+        for i, (name, (buf, delay)) in enumerate(plan.records.items()):
+            if self.alias.get(buf.index) == f"r{i}":
+                continue                                  # written in place by its layer
+            if stage is None or self.producer.get(buf.index, 0) == stage:
+                lines.append(f"{indent}copy_frame({self.index(buf, delay, None)}, r{i}[i])"
+                             f"  # {name}")
+        return lines
+
+    def head_lines(self, bufs, indent: str) -> list[str]:
+        return [f"{indent}h{b.index} = h{b.index} - 1 if h{b.index} > 0 else {b.depth - 1}"
+                for b in bufs]
+
+    def slot_lines(self, indent: str) -> list[str]:
+        lines = []
+        for bi, offset in sorted(self.slots):
+            depth = self.plan.buffers[bi].depth
+            lines.append(f"{indent}s{bi}_{offset} = h{bi} + {offset} - "
+                         f"({depth} if h{bi} + {offset} >= {depth} else 0)")
+        return lines
+
+    def build(self) -> str:
         plan = self.plan
         inputs = [f"x{i}" for i in range(len(plan.inputs))]
         buffers = [f"b{b.index}" for b in plan.buffers]
@@ -178,28 +243,48 @@ class _Source:
         rings = [b for b in plan.buffers if b.ring]
         body = [f"def run_chunk({signature}):"]
         body += [f"    h{b.index} = heads[{b.index}]" for b in rings]
-        body.append("    for i in range(n):")
-        body.append("        t = t0 + i")
-        for b in rings:
-            body.append(f"        h{b.index} = h{b.index} - 1 if h{b.index} > 0 else {b.depth - 1}")
-        for bi, delay in sorted(self.delayed_slots()):
-            depth = plan.buffers[bi].depth
-            body.append(f"        s{bi}_{delay} = h{bi} + {delay} - "
-                        f"({depth} if h{bi} + {delay} >= {depth} else 0)")
-        for i, b in enumerate(plan.inputs):
-            body.append(f"        copy_frame(x{i}[i], b{b.index}[{self.slot(b, 0)}])")
-            body += self.mirror_whole([b], "        ")
-        for step in steps:
-            if isinstance(step, fusion.Kernel):
-                body += self.kernel_lines(step.call, "        ")
-            else:
-                body += self.group_lines(step, "        ")
-        for i, (name, (buf, delay)) in enumerate(plan.records.items()):
-            body.append(f"        copy_frame({self.index(buf, delay, None)}, r{i}[i])  # {name}")
+        if self.kind in ("serial", "bands"):
+            frame = self.frame_lines(None, "        ")     # fills self.slots
+            body.append("    for i in range(n):")
+            body.append("        t = t0 + i")
+            body += self.head_lines(rings, "        ")
+            body += self.slot_lines("        ")
+            body += frame
+        elif self.kind == "frames":
+            body.append(f"    for part in prange({self.workers}):")
+            body.append(f"        for i in range((part * n) // {self.workers}, "
+                        f"((part + 1) * n) // {self.workers}):")
+            body.append("            t = t0 + i")
+            body += self.frame_lines(None, "            ")
+        else:                                                # pipeline
+            # Every head moves every step, so that a stage-j ring's head is at frame
+            # t0 + step − j throughout (fill and drain included): a reader in stage m
+            # then finds frame − d at a fixed offset d + m − j.  Heads start j frames
+            # back and end where the serial loop would leave them.
+            k = max(self.stages) + 1
+            stage_bodies = [self.frame_lines(st, "                ") for st in range(k)]
+            for b in rings:
+                st = self.producer.get(b.index, 0)
+                if st:
+                    body.append(f"    h{b.index} = (h{b.index} + {st}) % {b.depth}")
+            body.append(f"    for step in range(n + {k - 1}):")
+            body += self.head_lines(rings, "        ")
+            body += self.slot_lines("        ")
+            body.append(f"        for stage in prange({k}):")
+            for st in range(k):
+                body.append(f"            {'if' if st == 0 else 'elif'} stage == {st}:")
+                body.append(f"                i = step - {st}")
+                body.append("                if 0 <= i < n:")
+                body.append("                    t = t0 + i")
+                body += ["    " + line for line in stage_bodies[st]]
+            for b in rings:
+                back = k - 1 - self.producer.get(b.index, 0)
+                if back:
+                    body.append(f"    h{b.index} = (h{b.index} + {back}) % {b.depth}")
         body += [f"    heads[{b.index}] = h{b.index}" for b in rings]
 
         header = ["# Generated by loomgraph.compiler; do not edit.",
-                  f"# graph: {plan.graph.name} ({plan.graph.file})",
+                  f"# graph: {plan.graph.name} ({plan.graph.file}); loop: {self.kind}",
                   "from numba import njit, prange",
                   "from loomgraph.fusion import copy_frame, copy_rows", ""]
         for ci, c in enumerate(plan.calls):
@@ -208,15 +293,16 @@ class _Source:
                 header.append(f"R{ci}_{k} = None")
                 if c.rows[k].finish is not None:
                     header.append(f"F{ci}_{k} = None")
-        flags = "cache=True, nogil=True" + (", parallel=True" if self.parallel else "")
+        flags = "cache=True, nogil=True" + (", parallel=True" if self.kind != "serial" else "")
         return "\n".join(header + ["", "", f"@njit({flags})"] + body) + "\n"
 
 
-def generate_source(plan: Plan, *, fuse: bool = True, parallel: bool = False):
+def generate_source(plan: Plan, *, fuse: bool = True, kind: str = "serial", stages=None,
+                    workers: int = 1):
     """Source of ``run_chunk``, the names and values of its extra arguments, and the steps."""
     steps = fusion.plan_steps(plan, fuse=fuse)
-    src = _Source(plan, parallel)
-    return src.build(steps), src.arg_names, src.arg_values, steps
+    src = _Source(plan, steps, kind, stages, workers)
+    return src.build(), src.arg_names, src.arg_values, steps
 
 
 # --------------------------------------------------------------------------- loading
@@ -299,32 +385,48 @@ def _load_module(source: str, functions):
 
 
 def compile_plan(plan: Plan, *, fuse: bool = True, parallel: bool | None = None,
-                 bands: int | None = None):
+                 bands: int | None = None, strategy: parallel_mod.Strategy | None = None,
+                 chunk: int = 16):
     """Return a callable ``f(chunks, t0) -> records`` running the plan's compiled loop.
 
     ``fuse``: use the layers' row forms (False: whole-frame kernels only).
-    ``parallel``: run the fused loops' bands on all cores; None decides by the
-    frame size (at least ``PARALLEL_MIN_PIXELS``).  ``bands``: split each frame
-    into this many bands of rows (default: :func:`band_count`); the numbers do
-    not depend on it.
+    ``parallel``: False runs one core; None (the default) uses several cores on
+    frames of at least ``PARALLEL_MIN_PIXELS`` when :func:`loomgraph.parallel.choose`
+    finds a way that pays; True uses the best parallel way at any size.
+    ``strategy`` imposes one (tests).  ``bands``: split each frame into this many
+    bands of rows (default: :func:`band_count`).  ``chunk``: the frames per call
+    to expect.  None of these changes the numbers.
     """
     steps = fusion.plan_steps(plan, fuse=fuse)
-    has_groups = any(isinstance(s, fusion.Group) for s in steps)
     height, width = plan.context.height, plan.context.width
-    if parallel is None:
-        parallel = has_groups and height * width >= PARALLEL_MIN_PIXELS and \
-            numba.config.NUMBA_NUM_THREADS > 1
-    parallel = bool(parallel and has_groups)
-    if parallel:
+    threads = numba.config.NUMBA_NUM_THREADS
+    if strategy is None:
+        if parallel is False or threads < 2 or \
+                (parallel is None and height * width < PARALLEL_MIN_PIXELS):
+            strategy = parallel_mod.Strategy("serial")
+        else:
+            strategy = parallel_mod.choose(plan, steps, chunk=chunk, force=parallel is True)
+    if strategy.kind != "serial":
         threading_layer()
-    src = _Source(plan, parallel)
-    source = src.build(steps)
+    if strategy.kind == "pipeline":
+        parallel_mod.deepen(plan, parallel_mod.pipeline_depths(plan, steps, strategy.stages))
+    src = _Source(plan, steps, strategy.kind, strategy.stages, strategy.workers)
+    source = src.build()
     module = _load_module(source, _functions(plan))
     func = module.run_chunk
-    nb = band_count(height, width, parallel) if bands is None else max(1, min(int(bands), height))
-    fixed = [*[b.data for b in plan.buffers], *src.arg_values]
+    nb = band_count(height, width, strategy.kind == "bands") if bands is None else \
+        max(1, min(int(bands), height))
+    buffers = [b.data for b in plan.buffers]
+    values = list(src.arg_values)
+    if strategy.kind == "frames":            # one set of buffers and scratch per worker
+        k = strategy.workers
+        buffers = [np.zeros((k,) + b.shape, b.dtype) for b in buffers]
+        values = [np.zeros((k,) + v.shape, v.dtype) if name.startswith("p") else v
+                  for name, v in zip(src.arg_names, values)]
+    fixed = [*buffers, *values]
 
     def run_chunk(chunks: list[np.ndarray], t0: int) -> dict[str, np.ndarray]:
+        chunks = [np.ascontiguousarray(c, dtype=b.data.dtype) for c, b in zip(chunks, plan.inputs)]
         n = len(chunks[0])
         records = {name: np.empty((n,) + buf.shape, dtype=buf.data.dtype)
                    for name, (buf, _) in plan.records.items()}
@@ -333,6 +435,7 @@ def compile_plan(plan: Plan, *, fuse: bool = True, parallel: bool | None = None,
 
     run_chunk.source = source
     run_chunk.steps = steps
-    run_chunk.parallel = parallel
+    run_chunk.strategy = strategy
+    run_chunk.parallel = strategy.kind != "serial"
     run_chunk.bands = nb
     return run_chunk

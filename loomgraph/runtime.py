@@ -24,8 +24,11 @@ from .result import Result
 MODES = ("compiled", "interpreted", "python")
 
 
-# A block of input frames holds at most this many bytes (after conversion to float32).
-BLOCK_BYTES = 32 * 2**20
+# A block of input frames holds at most this many bytes (after conversion to float32),
+# but at least MIN_BLOCK frames when the caller's chunk allows, so that the parallel loops
+# (a pipeline over frames, frames split among cores) have frames to share.
+BLOCK_BYTES = 96 * 2**20
+MIN_BLOCK = 8
 
 
 def _block_stream(graph: Graph, frames, size, source_name: str, chunk: int):
@@ -49,7 +52,7 @@ def _block_stream(graph: Graph, frames, size, source_name: str, chunk: int):
         out_shape = tuple(size) if size else array.shape[1:3]
         channels = 3 if colour == "rgb" else 1
         per_frame = max(1, int(np.prod(out_shape)) * channels * 4)
-        block = max(1, min(chunk, BLOCK_BYTES // per_frame))
+        block = max(1, min(chunk, max(MIN_BLOCK, BLOCK_BYTES // per_frame)))
         return media.preprocess_blocks(array, size=size, colour=colour, source_name=source_name,
                                        block=block)
     stream = media.preprocess(iter(frames), size=size, colour=colour, source_name=source_name)
@@ -61,7 +64,7 @@ def _stacked(stream, chunk: int):
     first = next(stream, None)
     if first is None:
         return
-    block = max(1, min(chunk, BLOCK_BYTES // max(1, first.nbytes)))
+    block = max(1, min(chunk, max(MIN_BLOCK, BLOCK_BYTES // max(1, first.nbytes))))
     pending = [first]
     while True:
         if len(pending) == block:   # yield before reading on: live frames are not held back
@@ -131,8 +134,8 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
     for name in probes:
         graph.resolve_probe(name)
         records[f"probe:{name}"] = name
-    key = (float(fps), tuple(size), tuple(records.items()), mode, bool(fuse), parallel)
-    plan, executor = _acquire(graph, key, context, records, mode, fuse, parallel)
+    key = (float(fps), tuple(size), tuple(records.items()), mode, bool(fuse), parallel, chunk)
+    plan, executor = _acquire(graph, key, context, records, mode, fuse, parallel, len(first))
     try:
         return _run(graph, plan, executor, stream, records, probes, fps, source, total, progress,
                     on_chunk, stop_on_interrupt)
@@ -157,7 +160,7 @@ def _pool(graph: Graph) -> dict:
     return pool
 
 
-def _acquire(graph: Graph, key, context, records, mode, fuse, parallel):
+def _acquire(graph: Graph, key, context, records, mode, fuse, parallel, chunk):
     with _POOL_LOCK:
         idle = _pool(graph).get(key)
         if idle:
@@ -167,7 +170,7 @@ def _acquire(graph: Graph, key, context, records, mode, fuse, parallel):
     plan = build_plan(graph, context, records)
     from . import compiler, interpreter
     if mode == "compiled" and compiler.can_compile(plan):
-        executor = compiler.compile_plan(plan, fuse=fuse, parallel=parallel)
+        executor = compiler.compile_plan(plan, fuse=fuse, parallel=parallel, chunk=chunk)
     else:
         jit = mode != "python"
 

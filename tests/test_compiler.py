@@ -9,7 +9,7 @@ import pytest
 from numba import njit
 
 import loomgraph
-from loomgraph import compiler, fusion, media
+from loomgraph import compiler, fusion, media, parallel
 from loomgraph.layer import Layer, RowPass
 from loomgraph.plan import build_plan
 from loomgraph.ports import Port
@@ -179,10 +179,92 @@ def test_parallel_loop_equals_the_serial_loop_bit_for_bit():
         assert np.array_equal(parallel[name], values), name
 
 
+def unit_cost_pipeline(plan, workers=2):
+    """A deterministic cut (every step costs the same) for tests."""
+    steps = fusion.plan_steps(plan)
+    return parallel.Strategy("pipeline", workers, stages=parallel.best_pipeline(
+        plan, steps, [1.0] * len(steps), workers)[1])
+
+
+@pytest.mark.parametrize("name, kind", [("tpm", "pipeline"), ("dim_light_lgmd", "pipeline"),
+                                        ("dim_light_lgmd", "bands"),
+                                        ("dark_adaptation", "frames")])
+def test_parallel_strategies_give_the_serial_numbers_bit_for_bit(name, kind):
+    graph = loomgraph.load(GRAPHS / f"{name}.yaml")
+    size = (24, 32)
+    frames = noisy_looming(size)
+    if next(iter(graph.inputs.values())).kind == "rgb":
+        frames = np.repeat(frames[..., None], 3, axis=3)
+    serial = run_plan(graph, frames, size, parallel=False)
+    if kind == "pipeline":
+        probes = every_port(graph)
+        plan = build_plan(graph, graph.context(fps=30, size=size), {p: p for p in probes})
+        strategy = unit_cost_pipeline(plan)
+        assert len(set(strategy.stages)) == 2
+        executor = compiler.compile_plan(plan, strategy=strategy)
+        assert "for stage in prange(2):" in executor.source
+        out = [executor([frames[:7]], 0), executor([frames[7:]], 7)]
+        result = {p: np.concatenate([o[p] for o in out]) for p in probes}
+    else:
+        result = run_plan(graph, frames, size, strategy=parallel.Strategy(kind, 2))
+    for port, values in serial.items():
+        assert np.array_equal(result[port], values, equal_nan=True), port
+
+
+FEEDBACK = """
+loomgraph: 1
+name: feedback
+size: [24, 32]
+inputs: {luminance: frame}
+nodes:
+  gain: {layer: scale, params: {gain: 0.5}, inputs: {x: luminance}}
+  mix: {layer: summation, params: {w_i: 0.25, rectify: false},
+        inputs: {e: gain.y, li: {from: echo.y, delay: DELAY}}}
+  echo: {layer: scale, params: {gain: 0.9}, inputs: {x: mix.s}}
+outputs: {out: echo.y}
+"""
+
+
+def test_a_pipeline_never_splits_a_layer_or_a_short_feedback_edge():
+    _, plan = plan_for(GRAPHS / "tpm.yaml")
+    steps = fusion.plan_steps(plan)
+    denoise = next(i for i, c in enumerate(plan.calls) if c.node == "denoise_on")
+    holding = [k for k, st in enumerate(steps) if denoise in parallel.step_calls(st)]
+    assert len(holding) == 2
+    split = [0 if k <= holding[0] else 1 for k in range(len(steps))]
+    assert not parallel._stage_valid(plan, steps, split)      # denoise's two passes apart
+    # echo (stage 1) feeds mix (stage 0) back: one frame is too short, two are enough
+    for delay, valid in ((1, False), (2, True)):
+        graph = loomgraph.loads(FEEDBACK.replace("DELAY", str(delay)))
+        plan = build_plan(graph, graph.context(fps=30, size=(24, 32)), {"out": "echo.y"})
+        steps = fusion.plan_steps(plan)
+        stages = [0] * (len(steps) - 1) + [1]
+        assert parallel._stage_valid(plan, steps, stages) == valid
+    frames = noisy_looming((24, 32))
+    serial = run_plan(graph, frames, (24, 32), parallel=False)
+    piped = run_plan(graph, frames, (24, 32), strategy=parallel.Strategy("pipeline", 2, stages))
+    for port, values in serial.items():
+        assert np.array_equal(piped[port], values), port
+
+
+def test_choose_picks_frames_for_a_memoryless_graph_and_serial_when_it_does_not_pay():
+    _, plan = plan_for(GRAPHS / "dark_adaptation.yaml", size=(64, 64))
+    steps = fusion.plan_steps(plan)
+    assert parallel.stateless(plan)
+    assert parallel.choose(plan, steps, workers=2, chunk=8).kind == "frames"
+    assert parallel.choose(plan, steps, workers=1).kind == "serial"
+    assert parallel.choose(plan, steps, workers=2, chunk=1).kind == "serial"
+    _, tpm = plan_for(GRAPHS / "tpm.yaml")
+    assert not parallel.stateless(tpm)
+    before = [b.data.copy() for b in tpm.buffers]
+    parallel.measure_steps(tpm, fusion.plan_steps(tpm))
+    assert all(np.array_equal(a, b.data) for a, b in zip(before, tpm.buffers))   # reset after
+
+
 def test_large_frames_choose_the_parallel_loop():
     assert compiler.band_count(400, 400, parallel=False) == 10
     _, plan = plan_for(GRAPHS / "tpm.yaml", size=(400, 400))
-    source = compiler._Source(plan, True).build(fusion.plan_steps(plan))
+    source = compiler._Source(plan, fusion.plan_steps(plan), "bands", workers=2).build()
     assert "for band in prange(nb):" in source and "parallel=True" in source
     _, small = plan_for(GRAPHS / "tpm.yaml", size=(24, 32))
     assert not compiler.compile_plan(small).parallel
