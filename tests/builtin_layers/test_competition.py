@@ -27,3 +27,12 @@ def test_paired_on_off_response_is_suppressed():
 def test_sum_ablation():
     mp, _, _ = run(Competition, frames(300.0, 250.0), mode="sum")
     assert mp[0] == pytest.approx(550.0)
+
+
+def test_subtractive_mode_keeps_the_margin_of_the_dominant_channel():
+    mp, _, _ = run(Competition, frames(300.0, 250.0), mode="subtractive")
+    assert mp[0] == pytest.approx(50.0)
+    mp, _, _ = run(Competition, frames(250.0, 300.0), mode="subtractive", w_min=0.5)
+    assert mp[0] == pytest.approx(175.0)
+    mp, _, _ = run(Competition, frames(100.0, 300.0), mode="subtractive", w_min=4.0)
+    assert mp[0] == 0.0
