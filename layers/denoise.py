@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
+from pydantic import field_validator
 
 from loomgraph import Layer, LayerParams, Port, param
 from loomgraph.layer import RowPass
 
 from ._stencil import MEAN9, correlate3x3, correlate3x3_rows, row_max
+
+FLOAT32_TINY = float(np.finfo(np.float32).tiny)
 
 
 @njit(cache=True, nogil=True)
@@ -75,6 +78,16 @@ class Denoise(Layer):
     class Params(LayerParams):
         delta_c: float = param(0.01, gt=0, doc="Δc keeping the denominator away from zero")
         t_c: float = param(10.0, ge=0, doc="threshold T_c on the luminance change (grey levels)")
+
+        @field_validator("delta_c")
+        @classmethod
+        def _float32_delta_c(cls, value: float) -> float:
+            # the kernel works in float32, where a smaller Δc rounds to 0 and a static frame
+            # then divides by zero (fuzzing found Δc = 1e-300)
+            if value < FLOAT32_TINY:
+                raise ValueError(f"delta_c must be at least {FLOAT32_TINY:.3g} (the smallest "
+                                 f"normal float32), got {value:g}")
+            return value
 
     @staticmethod
     def constants(params, context):
