@@ -55,8 +55,10 @@ class LuminanceChange(Layer):
 
     @staticmethod
     def constants(params, context):
-        weights = np.array([1.0 / (1.0 + math.exp(params.mu * i)) for i in range(1, params.n_p + 1)],
-                           dtype=np.float32)
+        # 1 / (1 + e^{μi}) written as e^{−μi} / (1 + e^{−μi}): the same number, but a large μ
+        # underflows to 0 instead of overflowing (fuzzing found μ = 1000)
+        weights = np.array([math.exp(-params.mu * i) / (1.0 + math.exp(-params.mu * i))
+                            for i in range(1, params.n_p + 1)], dtype=np.float32)
         return (weights, bool(params.absolute))
 
     kernel = luminance_change_kernel
