@@ -56,3 +56,16 @@ def test_odd_overrides_run_or_fail_in_one_line(name, tmp_path_factory, capfd):
             json.loads((out / "result.json").read_text())     # strict JSON, no NaN
 
     check()
+
+
+@pytest.mark.parametrize("name,override,code", [
+    ("tpm", "denoise_on.delta_c=1e-300", 2),        # rounded to 0 in float32: divided by zero
+    ("yue_rind_2006", "photoreceptor.mu=1e3", 0),   # e^{μ} overflowed while making the weights
+])
+def test_overrides_fuzzing_found(name, override, code, tmp_path, capfd):
+    capfd.readouterr()
+    assert main(["run", name, "stimulus:looming:approach_frames=12,leading_frames=2", "--size",
+                 "24x32", "--quiet", "--no-plot", "--out", str(tmp_path), "--set",
+                 override]) == code
+    err = capfd.readouterr().err.strip()
+    assert (err == "") if code == 0 else (len(err.splitlines()) == 1), err
