@@ -33,13 +33,16 @@ def scene(frames: int, seed: int = 0):
     h, w = SIZE
     base = cv2.resize(data.camera(), (2 * w, h), interpolation=cv2.INTER_LINEAR)
     yy, xx = np.mgrid[0:h, 0:w]
+    dist2 = ((yy - h / 2) ** 2 + (xx - w / 2) ** 2).astype(np.float32)
     period = 10 * FPS                       # a 10 s loom, repeated
+    rgb = np.empty((h, w, 3), np.uint8)
     for t in range(frames):
         shift = (t * 7) % w
         frame = base[:, shift:shift + w].copy()
         radius = 4 + (t % period) * 0.12 * (1.01 ** (t % period))
-        frame[(yy - h / 2) ** 2 + (xx - w / 2) ** 2 < radius ** 2] = 20
-        yield np.repeat(frame[..., None], 3, axis=2)
+        frame[dist2 < radius ** 2] = 20
+        rgb[...] = frame[..., None]
+        yield rgb
 
 
 def write_video(path: Path, seconds: float) -> Path:

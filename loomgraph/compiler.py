@@ -93,7 +93,8 @@ class _Source:
     the steps works on frame s − j; ``stages`` gives each step's stage) or
     ``frames`` (the chunk's frames split among ``workers`` buffer sets)."""
 
-    def __init__(self, plan: Plan, steps, kind: str = "serial", stages=None, workers: int = 1):
+    def __init__(self, plan: Plan, steps, kind: str = "serial", stages=None, workers: int = 1,
+                 alias_inputs: bool = True):
         self.plan = plan
         self.steps = steps
         self.kind = kind
@@ -111,7 +112,7 @@ class _Source:
         # chunk's frame itself, and a recorded port's slot is its record of this frame.
         self.alias: dict[int, str] = {}
         for i, b in enumerate(plan.inputs):
-            if not b.ring:
+            if not b.ring and alias_inputs:         # (not for uint8 chunks: they are converted)
                 self.alias[b.index] = f"x{i}"
         for k, (buf, delay) in enumerate(plan.records.values()):
             if not delay and not buf.ring and buf.index not in self.alias:
@@ -413,7 +414,16 @@ def compile_plan(plan: Plan, *, fuse: bool = True, parallel: bool | None = None,
     src = _Source(plan, steps, strategy.kind, strategy.stages, strategy.workers)
     source = src.build()
     module = _load_module(source, _functions(plan))
-    func = module.run_chunk
+    variants = {True: module.run_chunk}
+
+    def function(alias: bool):
+        """The loop for chunks already of the buffers' dtype (read in place) or not
+        (uint8 frames, converted as they are copied into the input buffer)."""
+        if alias not in variants:
+            other = _Source(plan, steps, strategy.kind, strategy.stages, strategy.workers,
+                            alias_inputs=False).build()
+            variants[alias] = _load_module(other, _functions(plan)).run_chunk
+        return variants[alias]
     nb = band_count(height, width, strategy.kind == "bands") if bands is None else \
         max(1, min(int(bands), height))
     buffers = [b.data for b in plan.buffers]
@@ -426,11 +436,15 @@ def compile_plan(plan: Plan, *, fuse: bool = True, parallel: bool | None = None,
     fixed = [*buffers, *values]
 
     def run_chunk(chunks: list[np.ndarray], t0: int) -> dict[str, np.ndarray]:
-        chunks = [np.ascontiguousarray(c, dtype=b.data.dtype) for c, b in zip(chunks, plan.inputs)]
+        alias = all(c.dtype == b.data.dtype for c, b in zip(chunks, plan.inputs))
+        if not alias:
+            chunks = [c if c.dtype == np.uint8 else c.astype(b.data.dtype)
+                      for c, b in zip(chunks, plan.inputs)]
+        chunks = [np.ascontiguousarray(c) for c in chunks]
         n = len(chunks[0])
         records = {name: np.empty((n,) + buf.shape, dtype=buf.data.dtype)
                    for name, (buf, _) in plan.records.items()}
-        func(n, t0, plan.heads, height, nb, *chunks, *fixed, *records.values())
+        function(alias)(n, t0, plan.heads, height, nb, *chunks, *fixed, *records.values())
         return records
 
     run_chunk.source = source

@@ -583,7 +583,8 @@ def _beyond_float32(frame: np.ndarray) -> bool:
 
 
 def preprocess_blocks(array: np.ndarray, *, size: tuple[int, int] | None, colour: str = "grey",
-                      source_name: str = "input", block: int = 256) -> Iterator[np.ndarray]:
+                      source_name: str = "input", block: int = 256,
+                      keep_uint8: bool = False) -> Iterator[np.ndarray]:
     """:func:`preprocess` for a whole array of frames, a block of frames at a time.
 
     ``array`` is shaped ``(T, H, W)`` or ``(T, H, W, 3)``.  Yields C-contiguous
@@ -591,7 +592,9 @@ def preprocess_blocks(array: np.ndarray, *, size: tuple[int, int] | None, colour
     errors and warnings) that :func:`preprocess` gives frame by frame.  Checks
     and conversions run once per block, and a float32 array that needs no
     conversion is passed on as views, without a copy; do not write into the
-    yielded blocks.
+    yielded blocks.  With ``keep_uint8``, uint8 frames that need no other
+    conversion are passed on as uint8 (the caller converts them; the values are
+    the same).
     """
     mode = _COLOURS.get(colour.lower() if isinstance(colour, str) else colour)
     if mode is None:
@@ -632,7 +635,8 @@ def preprocess_blocks(array: np.ndarray, *, size: tuple[int, int] | None, colour
         recolour = (mode == "grey" and chunk.ndim == 4) or (mode == "rgb" and chunk.ndim == 3)
         resize = target is not None and target != return_shape
         if not recolour and not resize:
-            yield np.ascontiguousarray(chunk, dtype=np.float32)
+            keep = keep_uint8 and chunk.dtype == np.uint8
+            yield np.ascontiguousarray(chunk, dtype=None if keep else np.float32)
             continue
         yield _convert_block(chunk, target, mode)
 

@@ -32,7 +32,8 @@ MIN_BLOCK = 8
 
 
 def _block_stream(graph: Graph, frames, size, source_name: str, chunk: int):
-    """Blocks of preprocessed frames, (n, H, W[, 3]) float32, n ≤ ``chunk``.
+    """Blocks of preprocessed frames, (n, H, W[, 3]), n ≤ ``chunk``: float32, or uint8
+    where only the dtype would change (the executors convert as they copy).
 
     An array (or a source backed by one) is converted a block at a time;
     any other iterable frame by frame, then stacked."""
@@ -52,30 +53,46 @@ def _block_stream(graph: Graph, frames, size, source_name: str, chunk: int):
         out_shape = tuple(size) if size else array.shape[1:3]
         channels = 3 if colour == "rgb" else 1
         per_frame = max(1, int(np.prod(out_shape)) * channels * 4)
-        block = max(1, min(chunk, max(MIN_BLOCK, BLOCK_BYTES // per_frame)))
+        block = _block_frames(chunk, per_frame)
         return media.preprocess_blocks(array, size=size, colour=colour, source_name=source_name,
-                                       block=block)
+                                       block=block, keep_uint8=True)
     stream = media.preprocess(iter(frames), size=size, colour=colour, source_name=source_name)
     return _stacked(stream, chunk)
 
 
+def _block_frames(chunk: int, frame_bytes: int) -> int:
+    """Frames per block: up to BLOCK_BYTES, but MIN_BLOCK (or, for frames so large that
+    MIN_BLOCK of them pass 4 · BLOCK_BYTES, two) when ``chunk`` allows."""
+    frame_bytes = max(1, int(frame_bytes))
+    least = MIN_BLOCK if MIN_BLOCK * frame_bytes <= 4 * BLOCK_BYTES else 2
+    return max(1, min(chunk, max(least, BLOCK_BYTES // frame_bytes)))
+
+
 def _stacked(stream, chunk: int):
-    """Stack frames from ``stream`` into blocks of at most ``chunk`` frames (and BLOCK_BYTES)."""
+    """Stack frames from ``stream`` into blocks of at most ``chunk`` frames (and BLOCK_BYTES).
+
+    The frames are copied into one block array that is reused for every block (the
+    executor is done with a block before the next is read): keeping a list of small
+    frames alive between the large per-frame temporaries of decoding and resizing
+    fragments the heap, and made a 1080p video's resident memory grow by about
+    3 MB per frame of a block."""
     first = next(stream, None)
     if first is None:
         return
-    block = max(1, min(chunk, max(MIN_BLOCK, BLOCK_BYTES // max(1, first.nbytes))))
-    pending = [first]
+    block = np.empty((_block_frames(chunk, first.nbytes),) + first.shape, first.dtype)
+    block[0] = first
+    n = 1
     while True:
-        if len(pending) == block:   # yield before reading on: live frames are not held back
-            yield np.stack(pending)
-            pending = []
+        if n == len(block):      # yield before reading on: live frames are not held back
+            yield block
+            n = 0
         frame = next(stream, None)
         if frame is None:
             break
-        pending.append(frame)
-    if pending:
-        yield np.stack(pending)
+        block[n] = frame
+        n += 1
+    if n:
+        yield block[:n]
 
 
 def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | None = None, *,

@@ -346,3 +346,16 @@ def test_a_second_process_loads_the_compiled_loop_from_the_cache(tmp_path):
     second, files_again = run()
     assert files_again == files                                # nothing new was compiled
     assert second < first
+
+
+def test_uint8_frames_are_converted_in_the_loop_with_the_same_numbers():
+    frames = np.clip(noisy_looming((24, 32)) + 0.5, 0, 255).astype(np.uint8)
+    blocks = list(media.preprocess_blocks(frames, size=(24, 32), block=8, keep_uint8=True))
+    assert all(b.dtype == np.uint8 for b in blocks)
+    for name in ("tpm", "dark_adaptation"):
+        graph = loomgraph.load(GRAPHS / f"{name}.yaml")
+        clip = np.repeat(frames[..., None], 3, axis=3) if name == "dark_adaptation" else frames
+        as_uint8 = graph.run(clip, fps=30, size=(24, 32))
+        as_float = graph.run(clip.astype(np.float32), fps=30, size=(24, 32))
+        for key, values in as_float.outputs.items():
+            assert np.array_equal(as_uint8.outputs[key], values), (name, key)
