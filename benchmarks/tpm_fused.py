@@ -68,8 +68,8 @@ def _channel(e, d_old, a, d_now, li, t_c, ring, w_i, rectify, lam, delta_c):
 
 
 @njit(cache=True, nogil=True)
-def run_tpm(frames, weights, mean9, delta_c, t_c, ring, w_i, rectify, lam, compete,
-            c_min_floor, sigmoid, nmp_scale, spike_threshold, n_sp, n_ts, n_cell,
+def run_tpm(frames, weights, mean9, delta_c, t_c, ring, w_i, rectify, lam, mode,
+            c_min_floor, w_min, sigmoid, nmp_scale, spike_threshold, n_sp, n_ts, n_cell,
             ffi_threshold, ffi_enabled, nmp_out, spike_out, alarm_out, mp_out, ss_on_out,
             ss_off_out, ffi_out):
     t_len, h, w = frames.shape
@@ -117,11 +117,13 @@ def run_tpm(frames, weights, mean9, delta_c, t_c, ring, w_i, rectify, lam, compe
         # B1, B3, B7, B5, B6
         ss_on_out[t] = total_on
         ss_off_out[t] = total_off
-        if not compete:
+        c_max = max(total_on, total_off)
+        c_min = min(total_on, total_off)
+        if mode == 1:                                   # sum (the ablation)
             mp = total_on + total_off
-        else:
-            c_max = max(total_on, total_off)
-            c_min = min(total_on, total_off)
+        elif mode == 2:                                 # subtractive
+            mp = max(c_max - w_min * c_min, 0.0)
+        else:                                           # competition (3.22)
             mp = c_max - c_min if c_min <= c_min_floor else c_max / c_min - 1.0
         mp_out[t] = mp
         nmp = 1.0 / (1.0 + math.exp(-mp / nmp_scale)) if sigmoid else 1.0 - math.exp(-mp / nmp_scale)
@@ -146,7 +148,7 @@ def run(frames: np.ndarray, p: TPMParams) -> dict[str, np.ndarray]:
     out = {name: np.zeros(t_len, bool if name in ("spike", "alarm") else np.float64)
            for name in OUTPUTS}
     run_tpm(frames, p.weights, p.mean9, p.delta_c, p.t_c, p.ring, p.w_i, p.rectify, p.lam,
-            p.compete, p.c_min_floor, p.sigmoid, p.nmp_scale, p.spike_threshold, p.n_sp,
+            p.mode, p.c_min_floor, p.w_min, p.sigmoid, p.nmp_scale, p.spike_threshold, p.n_sp,
             p.n_ts, p.n_cell, p.ffi_threshold, p.ffi_enabled, out["nmp"], out["spike"],
             out["alarm"], out["mp"], out["ss_on"], out["ss_off"], out["ffi"])
     return out

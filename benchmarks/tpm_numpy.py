@@ -66,12 +66,15 @@ def run(frames: np.ndarray, p: TPMParams) -> dict[str, np.ndarray]:
             totals.append(float(s_hat.sum(dtype=np.float64)))
         # B1 (3.18–3.22)
         ss_on, ss_off = totals
-        if not p.compete:
+        c_max, c_min = max(ss_on, ss_off), min(ss_on, ss_off)
+        if p.mode == 1:                                 # sum (the ablation)
             mp = ss_on + ss_off
-        elif min(ss_on, ss_off) <= p.c_min_floor:
-            mp = max(ss_on, ss_off) - min(ss_on, ss_off)
+        elif p.mode == 2:                               # subtractive
+            mp = max(c_max - p.w_min * c_min, 0.0)
+        elif c_min <= p.c_min_floor:
+            mp = c_max - c_min
         else:
-            mp = max(ss_on, ss_off) / min(ss_on, ss_off) - 1.0
+            mp = c_max / c_min - 1.0
         # B3 (3.23), B7 (3.26–3.28), B5 (3.24), B6 (3.25)
         nmp = 1.0 / (1.0 + np.exp(-mp / p.nmp_scale)) if p.sigmoid else 1.0 - np.exp(-mp / p.nmp_scale)
         ffi = float(np.abs(p_prev).sum(dtype=np.float64)) / p.n_cell

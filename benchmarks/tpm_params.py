@@ -28,8 +28,9 @@ class TPMParams:
     w_i: np.float32
     rectify: bool
     lam: np.float32
-    compete: bool
+    mode: int                # competition 0, sum 1, subtractive 2 (layers/competition.py)
     c_min_floor: float
+    w_min: float
     sigmoid: bool
     nmp_scale: float         # β · n_cell (or C_sig · n_cell)
     spike_threshold: float
@@ -92,7 +93,7 @@ def tpm_params(graph, context) -> TPMParams:
     (ring,) = const("lateral_on")
     w_i, rectify = const("sum_on")
     (lam,) = const("compress_on")
-    compete, c_min_floor = const("competition")
+    mode, c_min_floor, w_min = const("competition")
     sigmoid, nmp_scale = const("nmp")
     (spike_threshold,) = const("spiking")
     (n_sp,) = const("alarm")
@@ -101,7 +102,8 @@ def tpm_params(graph, context) -> TPMParams:
     return TPMParams(weights=np.ascontiguousarray(weights, np.float32), mean9=mean9,
                      delta_c=np.float32(delta_c), t_c=np.float32(t_c), ring=ring,
                      w_i=np.float32(w_i), rectify=bool(rectify), lam=np.float32(lam),
-                     compete=bool(compete), c_min_floor=float(c_min_floor), sigmoid=bool(sigmoid),
+                     mode=int(mode), c_min_floor=float(c_min_floor), w_min=float(w_min),
+                     sigmoid=bool(sigmoid),
                      nmp_scale=float(nmp_scale), spike_threshold=float(spike_threshold),
                      n_sp=int(n_sp), n_ts=n_ts, n_cell=float(n_cell),
                      ffi_threshold=float(ffi_threshold), ffi_enabled=bool(ffi_enabled))

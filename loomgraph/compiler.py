@@ -37,6 +37,7 @@ from . import parallel as parallel_mod
 from .plan import Plan
 
 _LOADED: dict[str, object] = {}
+_STRATEGIES: dict[tuple, object] = {}
 _LOCK = threading.Lock()
 
 # Frames of at least this many pixels use the parallel loop (when fused loops exist).
@@ -405,8 +406,13 @@ def compile_plan(plan: Plan, *, fuse: bool = True, parallel: bool | None = None,
         if parallel is False or threads < 2 or \
                 (parallel is None and height * width < PARALLEL_MIN_PIXELS):
             strategy = parallel_mod.Strategy("serial")
-        else:
-            strategy = parallel_mod.choose(plan, steps, chunk=chunk, force=parallel is True)
+        else:                   # measured once per graph structure, size and chunk
+            key = (hashlib.sha256(_Source(plan, steps).build().encode()).hexdigest(),
+                   height, width, chunk, threads, parallel)
+            strategy = _STRATEGIES.get(key)
+            if strategy is None:
+                strategy = parallel_mod.choose(plan, steps, chunk=chunk, force=parallel is True)
+                _STRATEGIES[key] = strategy
     if strategy.kind != "serial":
         threading_layer()
     if strategy.kind == "pipeline":

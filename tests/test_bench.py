@@ -21,7 +21,7 @@ def clip():
 
 
 @pytest.mark.parametrize("name, overrides", [
-    ("tpm", {}), ("tpm_no_competition", {}),
+    ("tpm", {}), ("tpm_no_competition", {}), ("tpm", {"competition.mode": "subtractive"}),
     ("tpm", {"photoreceptor.n_p": 2, "summation.w_i": 0.5}),
     ("tpm", {"ffi.enabled": True, "ffi.threshold": 3, "nmp.activation": "sigmoid"})])
 def test_yardsticks_compute_the_graphs_numbers(clip, name, overrides):
@@ -34,12 +34,15 @@ def test_yardsticks_compute_the_graphs_numbers(clip, name, overrides):
     p = tpm_params(graph, graph.context(fps=30, size=(24, 32)))
     fused = tpm_fused.run(clip, p)
     plain = tpm_numpy.run(clip, p)
+    # numpy's float32 log10 and its sums round differently: the same numbers to rounding,
+    # where MP's rounding is that of the sums it subtracts
+    scale = {"mp": 1e-6 * (result.outputs["ss_on"] + result.outputs["ss_off"]) + 1e-6}
     for key in tpm_fused.OUTPUTS:
         # the hand-fused loop takes every sum in the layers' order: the same bits
         np.testing.assert_array_equal(fused[key], result.outputs[key], err_msg=key)
-        # numpy sums in its own order: the same numbers to rounding
-        np.testing.assert_allclose(plain[key].astype(float), result.outputs[key].astype(float),
-                                   rtol=1e-5, atol=1e-6, err_msg=key)
+        diff = np.abs(plain[key].astype(float) - result.outputs[key].astype(float))
+        bound = scale.get(key, 1e-5 * np.abs(result.outputs[key].astype(float)) + 1e-6)
+        assert np.all(diff <= bound), (key, diff.max())
 
 
 def test_only_tpm_shaped_graphs_get_the_tpm_yardsticks():
