@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
+from pydantic import field_validator
 
 from loomgraph import Layer, LayerParams, Port, param
+
+MIN_ALPHA = float(np.sqrt(np.finfo(np.float32).tiny)) * 1.001
 
 
 @njit(cache=True, nogil=True)
@@ -97,6 +100,16 @@ class HornSchunck(Layer):
         iterations: int = param(100, ge=1, le=100000, choice=True,
                                 doc="Horn–Schunck iterations per frame [choice: 100]")
         scale: float = param(1.0 / 255.0, gt=0, doc="factor applied to the grey levels first")
+
+        @field_validator("alpha")
+        @classmethod
+        def _float32_alpha(cls, value: float) -> float:
+            # α² is formed in float32: below this it is 0, and a flat image then divides 0 by 0
+            # (fuzzing found α = 1e-31)
+            if value < MIN_ALPHA:
+                raise ValueError(f"alpha must be at least {MIN_ALPHA:.3g} (α² must be a normal "
+                                 f"float32), got {value:g}")
+            return value
 
     @staticmethod
     def constants(params, context):
