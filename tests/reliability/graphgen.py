@@ -68,7 +68,7 @@ def param_value(draw, info):
         high = int(hi) - (1 if hi_open else 0) if hi is not None else default + 3
         low, high = max(low, default - 3), min(high, default + 3)
         return draw(st.integers(min(low, default), max(high, default)))
-    factor = draw(st.sampled_from([0.0, 0.1, 0.5, 0.9, 1.1, 2.0, 10.0, -1.0]))
+    factor = draw(st.sampled_from([0.0, 0.1, 0.5, 0.9, 1.1, 2.0, 10.0, -1.0, 1e-30, 1e30]))
     value = float(default) * factor if default else factor
     if lo is not None and (value < lo or (lo_open and value <= lo)):
         value = float(lo) + (1e-3 if lo_open else 0.0)
