@@ -55,8 +55,20 @@ def format_loc(loc: Loc) -> str:
     return out
 
 
-def _convert(node: yaml.Node, loc: Loc, lines: dict[Loc, int], file: str) -> Any:
+MAX_VALUES = 1_000_000   # aliases can expand a small file exponentially ("billion laughs")
+
+
+def _convert(node: yaml.Node, loc: Loc, lines: dict[Loc, int], file: str,
+             ancestors: frozenset = frozenset()) -> Any:
     lines.setdefault(loc, node.start_mark.line + 1)
+    if id(node) in ancestors:   # fuzzing found it: `&a` on a value that holds `*a` recursed forever
+        raise GraphFileError("a YAML alias refers to a value that contains it; write the value out",
+                             file=file, line=node.start_mark.line + 1, key=format_loc(loc) or None)
+    if len(lines) > MAX_VALUES:
+        raise GraphFileError(f"the file expands to more than {MAX_VALUES:,} values (through YAML "
+                             f"aliases?); write it out", file=file)
+    if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
+        ancestors = ancestors | {id(node)}
     if isinstance(node, yaml.MappingNode):
         out: dict[str, Any] = {}
         for key_node, value_node in node.value:
@@ -71,10 +83,10 @@ def _convert(node: yaml.Node, loc: Loc, lines: dict[Loc, int], file: str) -> Any
                 raise GraphFileError(f"key {key!r} appears twice", file=file,
                                      line=key_node.start_mark.line + 1, key=format_loc(loc + (key,)))
             lines[loc + (key,)] = key_node.start_mark.line + 1
-            out[key] = _convert(value_node, loc + (key,), lines, file)
+            out[key] = _convert(value_node, loc + (key,), lines, file, ancestors)
         return out
     if isinstance(node, yaml.SequenceNode):
-        return [_convert(item, loc + (i,), lines, file) for i, item in enumerate(node.value)]
+        return [_convert(item, loc + (i,), lines, file, ancestors) for i, item in enumerate(node.value)]
     value = node.value
     if node.style is None and node.tag == "tag:yaml.org,2002:null":
         return None
