@@ -109,3 +109,28 @@ def test_mutated_sweep_files_load_or_fail_cleanly(path, tmp_path_factory, capfd)
         _assert_clean(code, capfd.readouterr().err.strip(), target)
 
     check()
+
+
+RECURSIVE = "loomgraph: 1\nname: x\nparams: &a\n  k: *a\ninputs: {luminance: frame}\nnodes: {}\n"
+
+
+def _laughs():
+    lines = ["loomgraph: 1", "name: x", "a0: &a0 [" + ",".join(["lol"] * 9) + "]"]
+    lines += [f"a{i}: &a{i} [" + ",".join([f"*a{i - 1}"] * 9) + "]" for i in range(1, 9)]
+    return "\n".join(lines + ["inputs: {luminance: frame}", "nodes: {}"]) + "\n"
+
+
+@pytest.mark.parametrize("text,fragment", [(RECURSIVE, "alias refers to a value that contains it"),
+                                           (_laughs(), "expands to more than")],
+                         ids=["recursive_alias", "billion_laughs"])
+@pytest.mark.parametrize("command", ["validate", "sweep"])
+def test_yaml_aliases_found_by_fuzzing(tmp_path, capfd, text, fragment, command):
+    """Fuzzing found `&a` on a value holding `*a`: a RecursionError traceback."""
+    path = tmp_path / "g.yaml"
+    path.write_text(text.replace("loomgraph: 1", "sweep: 1") if command == "sweep" else text)
+    capfd.readouterr()
+    args = ["validate", str(path)] if command == "validate" else \
+        ["sweep", str(path), "--dry-run", "--out", str(tmp_path / "o")]
+    assert main(args) == 2
+    err = capfd.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and fragment in err, err
