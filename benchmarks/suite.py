@@ -31,10 +31,12 @@ from loomgraph.errors import ParameterError
 from . import clahe, tpm_fused, tpm_numpy
 from .tpm_params import is_tpm, tpm_params
 
-# The thesis' MATLAB timings on a 1.8 GHz i5 laptop (MODELS.md §6), in ms per frame/image.
-THESIS_MS = {"tpm": (3.6, "TPM, 96×128"), "dlmce": (11.6, "DLMCE"),
-             "dim_light_lgmd": (11.6, "DLMCE alone"),
-             "dark_adaptation": (1180.0, "per image, mean of 1280×960 and 4000×3000")}
+# The thesis' MATLAB timings on a 1.8 GHz i5 laptop (MODELS.md §6; Tables 3.4, 5.3, 4.3), in
+# ms per frame or image, and the frame size they were measured at (None: any of several).
+THESIS_MS = {"tpm": (3.6, "TPM, Table 3.4", (96, 128)),
+             "dlmce": (11.6, "DLMCE, Table 5.3", (96, 128)),
+             "dim_light_lgmd": (11.6, "DLMCE alone, Table 5.3", (96, 128)),
+             "dark_adaptation": (1182.0, "mean of 1280×960 and 4000×3000, Table 4.3", None)}
 DEFAULT_INPUTS = {"dim_light_lgmd": "stimulus:dim_looming:photons=50",
                   "dlmce": "stimulus:dim_looming:photons=50"}
 DEFAULT_SIZES = {"dark_adaptation": (3000, 4000)}
@@ -66,13 +68,13 @@ class Measurement:
         return None if per_frame is None else per_frame * 1e3 / self.ms
 
 
-def _thesis(graph) -> tuple[float | None, str]:
-    for key in (graph.name, Path(str(graph.file)).stem):
-        if key in THESIS_MS:
-            return THESIS_MS[key]
-    if is_tpm(graph):
-        return THESIS_MS["tpm"]
-    return None, ""
+def _thesis(graph, size) -> tuple[float | None, str]:
+    """The thesis' time for this model at this frame size, if it gives one."""
+    found = next((THESIS_MS[k] for k in (graph.name, Path(str(graph.file)).stem)
+                  if k in THESIS_MS), THESIS_MS["tpm"] if is_tpm(graph) else None)
+    if found is None or (found[2] is not None and tuple(found[2]) != tuple(size)):
+        return None, ""
+    return found[0], found[1]
 
 
 def _cycle(frames: np.ndarray, n: int) -> np.ndarray:
@@ -157,7 +159,7 @@ def measure(graph, *, size: tuple[int, int] | None = None, frames: int | None = 
             best_other[name] = min(best_other[name], (clock() - start) / len(part))
         if log:
             log(f"  {graph.name}: repeat {r + 1}/{repeat}: {1e3 * best / n:.3f} ms/frame")
-    thesis_ms, note = _thesis(graph)
+    thesis_ms, note = _thesis(graph, size)
     return Measurement(graph=graph.name, size=size, frames=n, seconds=best,
                        parallel=first_parallel, yardsticks=best_other, thesis_ms=thesis_ms,
                        thesis_note=note)

@@ -40,7 +40,7 @@ _LOADED: dict[str, object] = {}
 _STRATEGIES: dict[tuple, object] = {}
 _LOCK = threading.Lock()
 
-# Frames of at least this many pixels use the parallel loop (when fused loops exist).
+# Frames of at least this many pixels may use several cores (see loomgraph.parallel).
 PARALLEL_MIN_PIXELS = 160 * 160
 # Rows per band aim at about this many pixels, so that a band of every frame in
 # a fused loop stays in the core's cache from one pass to the next.
@@ -441,16 +441,20 @@ def compile_plan(plan: Plan, *, fuse: bool = True, parallel: bool | None = None,
                   for name, v in zip(src.arg_names, values)]
     fixed = [*buffers, *values]
 
-    def run_chunk(chunks: list[np.ndarray], t0: int) -> dict[str, np.ndarray]:
+    def run_chunk(chunks: list[np.ndarray], t0: int, out=None) -> dict[str, np.ndarray]:
+        """Run the chunk's frames; the records go into ``out`` (name → array of the
+        chunk's length, C-contiguous) when given, else into new arrays."""
         alias = all(c.dtype == b.data.dtype for c, b in zip(chunks, plan.inputs))
         if not alias:
             chunks = [c if c.dtype == np.uint8 else c.astype(b.data.dtype)
                       for c, b in zip(chunks, plan.inputs)]
         chunks = [np.ascontiguousarray(c) for c in chunks]
         n = len(chunks[0])
-        records = {name: np.empty((n,) + buf.shape, dtype=buf.data.dtype)
-                   for name, (buf, _) in plan.records.items()}
-        function(alias)(n, t0, plan.heads, height, nb, *chunks, *fixed, *records.values())
+        records = out if out is not None else {
+            name: np.empty((n,) + buf.shape, dtype=buf.data.dtype)
+            for name, (buf, _) in plan.records.items()}
+        function(alias)(n, t0, plan.heads, height, nb, *chunks, *fixed,
+                        *[records[name] for name in plan.records])
         return records
 
     run_chunk.source = source

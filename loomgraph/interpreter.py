@@ -22,12 +22,15 @@ def _view(arg: Arg, heads: np.ndarray):
     return buf.data[h:h + arg.window]
 
 
-def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True) -> dict[str, np.ndarray]:
-    """Run ``len(chunks[0])`` frames; returns the recorded values of this chunk."""
+def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True,
+              out=None) -> dict[str, np.ndarray]:
+    """Run ``len(chunks[0])`` frames; returns the recorded values of this chunk (in
+    ``out``, name → array of the chunk's length, when given)."""
     n = len(chunks[0]) if chunks else 0
     heads = plan.heads
-    records = {name: np.empty((n,) + buf.shape, dtype=buf.data.dtype)
-               for name, (buf, _) in plan.records.items()}
+    records = out if out is not None else {
+        name: np.empty((n,) + buf.shape, dtype=buf.data.dtype)
+        for name, (buf, _) in plan.records.items()}
     kernels = [c.kernel if (jit or not hasattr(c.kernel, "py_func")) else c.kernel.py_func
                for c in plan.calls]
     for i in range(n):

@@ -145,6 +145,8 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
         total = getattr(frames, "n_frames", None)
         if total is None and isinstance(frames, np.ndarray):
             total = len(frames)
+    array = frames if isinstance(frames, np.ndarray) else getattr(frames, "array", None)
+    exact = len(array) if isinstance(array, np.ndarray) else None   # a length to rely on
 
     probes = list(dict.fromkeys(list(graph.probes) + list(probes)))
     records: dict[str, Any] = {f"out:{k}": ref for k, ref in graph.outputs.items()}
@@ -154,8 +156,8 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
     key = (float(fps), tuple(size), tuple(records.items()), mode, bool(fuse), parallel, chunk)
     plan, executor = _acquire(graph, key, context, records, mode, fuse, parallel, len(first))
     try:
-        return _run(graph, plan, executor, stream, records, probes, fps, source, total, progress,
-                    on_chunk, stop_on_interrupt)
+        return _run(graph, plan, executor, stream, records, probes, fps, source, total, exact,
+                    progress, on_chunk, stop_on_interrupt)
     finally:
         _release(graph, key, plan, executor)
 
@@ -191,8 +193,8 @@ def _acquire(graph: Graph, key, context, records, mode, fuse, parallel, chunk):
     else:
         jit = mode != "python"
 
-        def executor(chunks, t0):
-            return interpreter.run_chunk(plan, chunks, t0, jit=jit)
+        def executor(chunks, t0, out=None):
+            return interpreter.run_chunk(plan, chunks, t0, jit=jit, out=out)
     return plan, executor
 
 
@@ -205,23 +207,37 @@ def _release(graph: Graph, key, plan, executor) -> None:
             idle.append((plan, executor))
 
 
-def _run(graph, plan, executor, stream, records, probes, fps, source, total, progress, on_chunk,
-         stop_on_interrupt) -> Result:
+def _run(graph, plan, executor, stream, records, probes, fps, source, total, exact, progress,
+         on_chunk, stop_on_interrupt) -> Result:
 
     bar = None
     if progress:
         from tqdm import tqdm
         bar = tqdm(total=total, unit="frame", desc=graph.name, leave=False)
+    # With a known length the records go straight into the result arrays; otherwise
+    # each chunk's records are kept and joined at the end.
+    whole = None
+    if exact:
+        whole = {name: np.empty((exact,) + buf.shape, buf.data.dtype)
+                 for name, (buf, _) in plan.records.items()}
     pieces: dict[str, list[np.ndarray]] = {name: [] for name in records}
     t0 = 0
     started = time.perf_counter()
     with _Interrupt(stop_on_interrupt) as interrupt:
         try:
             for block in stream:
-                out = executor([block], t0)
-                for name, values in out.items():
-                    pieces[name].append(values)
-                t0 += len(block)
+                n = len(block)
+                if whole is not None and t0 + n > exact:    # longer than announced
+                    for name, values in whole.items():
+                        pieces[name].append(values[:t0])
+                    whole = None
+                if whole is not None:
+                    out = executor([block], t0, {k: v[t0:t0 + n] for k, v in whole.items()})
+                else:
+                    out = executor([block], t0)
+                    for name, values in out.items():
+                        pieces[name].append(values)
+                t0 += n
                 if bar is not None:
                     bar.update(len(block))
                 if on_chunk is not None:
@@ -237,7 +253,7 @@ def _run(graph, plan, executor, stream, records, probes, fps, source, total, pro
         raise InputError(f"{source}: contains no frames")
 
     def collect(name):
-        values = np.concatenate(pieces[name])
+        values = whole[name][:t0] if whole is not None else np.concatenate(pieces[name])
         port_shape = values.shape[1:]
         return values.reshape(len(values)) if port_shape == (1,) else values
 
