@@ -27,6 +27,7 @@ import inspect
 import os
 import sys
 import threading
+import time
 from pathlib import Path
 
 import numba
@@ -417,29 +418,13 @@ def compile_plan(plan: Plan, *, fuse: bool = True, parallel: bool | None = None,
         threading_layer()
     if strategy.kind == "pipeline":
         parallel_mod.deepen(plan, parallel_mod.pipeline_depths(plan, steps, strategy.stages))
-    src = _Source(plan, steps, strategy.kind, strategy.stages, strategy.workers)
-    source = src.build()
-    module = _load_module(source, _functions(plan))
-    variants = {True: module.run_chunk}
-
-    def function(alias: bool):
-        """The loop for chunks already of the buffers' dtype (read in place) or not
-        (uint8 frames, converted as they are copied into the input buffer)."""
-        if alias not in variants:
-            other = _Source(plan, steps, strategy.kind, strategy.stages, strategy.workers,
-                            alias_inputs=False).build()
-            variants[alias] = _load_module(other, _functions(plan)).run_chunk
-        return variants[alias]
-    nb = band_count(height, width, strategy.kind == "bands") if bands is None else \
-        max(1, min(int(bands), height))
-    buffers = [b.data for b in plan.buffers]
-    values = list(src.arg_values)
-    if strategy.kind == "frames":            # one set of buffers and scratch per worker
-        k = strategy.workers
-        buffers = [np.zeros((k,) + b.shape, b.dtype) for b in buffers]
-        values = [np.zeros((k,) + v.shape, v.dtype) if name.startswith("p") else v
-                  for name, v in zip(src.arg_names, values)]
-    fixed = [*buffers, *values]
+    loop = _Loop(plan, steps, strategy, bands)
+    if strategy.kind == "serial":
+        pick = None
+    else:
+        serial = parallel_mod.Strategy("serial")
+        pick = _Adaptive(loop, lambda: _Loop(plan, steps, serial, bands),
+                         enabled=parallel is None)
 
     def run_chunk(chunks: list[np.ndarray], t0: int, out=None) -> dict[str, np.ndarray]:
         """Run the chunk's frames; the records go into ``out`` (name → array of the
@@ -453,13 +438,98 @@ def compile_plan(plan: Plan, *, fuse: bool = True, parallel: bool | None = None,
         records = out if out is not None else {
             name: np.empty((n,) + buf.shape, dtype=buf.data.dtype)
             for name, (buf, _) in plan.records.items()}
-        function(alias)(n, t0, plan.heads, height, nb, *chunks, *fixed,
-                        *[records[name] for name in plan.records])
+        args = [*chunks, *[records[name] for name in plan.records]]
+        if pick is None:
+            loop(n, t0, alias, args)
+        else:
+            pick(n, t0, alias, args)
         return records
 
-    run_chunk.source = source
+    run_chunk.source = loop.source
     run_chunk.steps = steps
     run_chunk.strategy = strategy
     run_chunk.parallel = strategy.kind != "serial"
-    run_chunk.bands = nb
+    run_chunk.bands = loop.nb
+    run_chunk.adaptive = pick
     return run_chunk
+
+
+class _Loop:
+    """One generated loop bound to the plan's arrays (and its uint8-input variant)."""
+
+    def __init__(self, plan: Plan, steps, strategy, bands):
+        self.plan, self.steps, self.strategy = plan, steps, strategy
+        src = _Source(plan, steps, strategy.kind, strategy.stages, strategy.workers)
+        self.source = src.build()
+        self.variants = {True: _load_module(self.source, _functions(plan)).run_chunk}
+        height, width = plan.context.height, plan.context.width
+        self.nb = band_count(height, width, strategy.kind == "bands") if bands is None else \
+            max(1, min(int(bands), height))
+        buffers = [b.data for b in plan.buffers]
+        values = list(src.arg_values)
+        if strategy.kind == "frames":            # one set of buffers and scratch per worker
+            k = strategy.workers
+            buffers = [np.zeros((k,) + b.shape, b.dtype) for b in buffers]
+            values = [np.zeros((k,) + v.shape, v.dtype) if name.startswith("p") else v
+                      for name, v in zip(src.arg_names, values)]
+        self.fixed = [*buffers, *values]
+
+    def function(self, alias: bool):
+        """The loop for chunks already of the buffers' dtype (read in place) or not
+        (uint8 frames, converted as they are copied into the input buffer)."""
+        if alias not in self.variants:
+            st = self.strategy
+            other = _Source(self.plan, self.steps, st.kind, st.stages, st.workers,
+                            alias_inputs=False).build()
+            self.variants[alias] = _load_module(other, _functions(self.plan)).run_chunk
+        return self.variants[alias]
+
+    def __call__(self, n, t0, alias, args):
+        inputs, records = args[:len(self.plan.inputs)], args[len(self.plan.inputs):]
+        self.function(alias)(n, t0, self.plan.heads, self.plan.context.height, self.nb,
+                             *inputs, *self.fixed, *records)
+
+
+class _Adaptive:
+    """Runs the parallel loop, but now and then times the serial loop against it and
+    keeps whichever took less time per frame on the last try: when other work
+    occupies the cores, the parallel loop can be slower than one core.  Both loops
+    run the same plan, so they may take turns from chunk to chunk.  A loop's first
+    call (loading or compiling it) is not timed."""
+
+    RETRY = 16          # calls between two tries of the loop not in use
+
+    def __init__(self, fast: _Loop, make_serial, enabled: bool = True):
+        self.loops = {"parallel": fast}
+        self.make_serial = make_serial
+        self.enabled = enabled
+        self.per_frame: dict[str, float] = {}
+        self.warm: set[str] = set()
+        self.calls = 0
+        self.using = "parallel"
+
+    def _choose(self) -> str:
+        if not self.enabled:
+            return "parallel"
+        if "parallel" not in self.per_frame:
+            return "parallel"
+        if "serial" not in self.per_frame:
+            return "serial"
+        best = min(self.per_frame, key=self.per_frame.get)
+        if self.calls % self.RETRY == 0:
+            return "serial" if best == "parallel" else "parallel"
+        return best
+
+    def __call__(self, n, t0, alias, args):
+        name = self._choose()
+        self.calls += 1
+        if name not in self.loops:
+            self.loops[name] = self.make_serial()
+        self.using = name
+        start = time.perf_counter()
+        self.loops[name](n, t0, alias, args)
+        seconds = time.perf_counter() - start
+        key = (name, alias)
+        if key in self.warm:
+            self.per_frame[name] = seconds / max(1, n)
+        self.warm.add(key)

@@ -166,7 +166,7 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
 # frame size, so that running a graph many times on short clips does not rebuild them.
 _POOL_LOCK = threading.Lock()
 _POOLS: dict[int, dict] = {}    # id(graph) -> {key: [(plan, executor), ...]}; see _pool()
-POOL_MAX_BYTES = 64 * 2**20     # only plans whose buffers are smaller than this are kept
+POOL_MAX_BYTES = 512 * 2**20    # only plans whose buffers are smaller than this are kept
 POOL_PER_KEY = 2
 
 

@@ -359,3 +359,18 @@ def test_uint8_frames_are_converted_in_the_loop_with_the_same_numbers():
         as_float = graph.run(clip.astype(np.float32), fps=30, size=(24, 32))
         for key, values in as_float.outputs.items():
             assert np.array_equal(as_uint8.outputs[key], values), (name, key)
+
+
+def test_the_adaptive_loop_tries_one_core_and_keeps_the_numbers():
+    graph = loomgraph.load(GRAPHS / "tpm.yaml")
+    size = (24, 32)
+    frames = noisy_looming(size, frames=24)
+    probes = every_port(graph)
+    plan = build_plan(graph, graph.context(fps=30, size=size), {p: p for p in probes})
+    executor = compiler.compile_plan(plan, strategy=parallel.Strategy("bands", 2))
+    out = [executor([frames[i:i + 4]], i) for i in range(0, 24, 4)]
+    assert set(executor.adaptive.loops) == {"parallel", "serial"}
+    assert set(executor.adaptive.per_frame) == {"parallel", "serial"}
+    serial = run_plan(graph, frames, size, parallel=False)
+    for port, values in serial.items():
+        assert np.array_equal(np.concatenate([o[port] for o in out]), values), port
