@@ -61,7 +61,7 @@ def test_clahe_yardstick_keeps_the_image_shape():
 
 
 def test_bench_prints_the_columns(capsys):
-    status = main(["bench", "tpm", "--size", "24x32", "--frames", "12", "--repeat", "1"])
+    status = main(["bench", "tpm", "--size", "96x128", "--frames", "12", "--repeat", "1"])
     out = capsys.readouterr().out
     assert status == 0
     lines = out.splitlines()
@@ -70,8 +70,8 @@ def test_bench_prints_the_columns(capsys):
         assert column in header
     row = next(line for line in lines if line.startswith("tpm "))
     cells = row.split()
-    assert cells[1] == "24x32" and cells[2] == "12"
-    assert float(cells[4]) > 0 and cells[-2] == "3.6"
+    assert cells[1] == "96x128" and cells[2] == "12"
+    assert float(cells[4]) > 0 and cells[-2] == "3.6"       # the thesis' TPM at 96 × 128
     assert out.splitlines()[0].startswith("machine: ")
 
 
@@ -81,7 +81,7 @@ def test_bench_markdown_and_a_graph_without_yardsticks(capsys):
     out = capsys.readouterr().out
     assert status == 0
     row = next(line for line in out.splitlines() if line.startswith("| rind_bramwell"))
-    assert row.count("—") >= 4
+    assert row.count("—") >= 6          # no yardsticks, and no thesis figure at 24 × 32
 
 
 def test_bench_errors_are_one_line(capsys):
