@@ -44,6 +44,7 @@ def _channel(e, d_old, a, d_now, li, t_c, ring, w_i, rectify, lam, delta_c):
     scale = np.float32(1.0) / (delta_c + peak)
     correlate3x3_rows(d_old, ring, li, 0, h)            # LI = D(t − 1) ⊛ K
     cells = np.empty(w, np.int64)
+    wide = np.empty(w, np.float64)
     total = 0.0
     for y in range(h):
         er, ar, dr, sr = e[y], a[y], d_now[y], li[y]
@@ -63,7 +64,7 @@ def _channel(e, d_old, a, d_now, li, t_c, ring, w_i, rectify, lam, delta_c):
             for j in range(k):
                 x = cells[j]
                 sr[x] = lam * math.log10(np.float32(1.0) + sr[x])
-            total += row_sum(sr)
+            total += row_sum(sr, wide)
     return total
 
 
@@ -87,12 +88,13 @@ def run_tpm(frames, weights, mean9, delta_c, t_c, ring, w_i, rectify, lam, mode,
     a_off = np.empty((h, w), np.float32)
     li_on = np.empty((h, w), np.float32)
     li_off = np.empty((h, w), np.float32)
+    wide = np.empty(w, np.float64)
     for t in range(t_len):
         n = min(n_p, t)
         # R1, A1 and B7's sum, row by row
         ffi_total = 0.0
         for y in range(h):
-            ffi_total += row_abs_sum(p_old[y])
+            ffi_total += row_abs_sum(p_old[y], wide)
             pr = p_now[y]
             for x in range(w):
                 pr[x] = zero

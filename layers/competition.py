@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Literal
 
+import numpy as np
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
@@ -39,17 +40,19 @@ def competition_kernel(on, off, mp, ss_on, ss_off, mode, c_min_floor, w_min):
     # Σ over the frame in float64: each row summed (_stencil.row_sum), the rows in order.
     total_on = 0.0
     total_off = 0.0
+    scratch = np.empty(on.shape[1], np.float64)
     for y in range(on.shape[0]):
-        total_on += row_sum(on[y])
-        total_off += row_sum(off[y])
+        total_on += row_sum(on[y], scratch)
+        total_off += row_sum(off[y], scratch)
     _compete(total_on, total_off, mp, ss_on, ss_off, mode, c_min_floor, w_min)
 
 
 @njit(cache=True, nogil=True)
 def competition_rows(y0, y1, part, on, off, mp, ss_on, ss_off, mode, c_min_floor, w_min):
+    scratch = np.empty(on.shape[1], np.float64)
     for y in range(y0, y1):
-        part[y, 0] = row_sum(on[y])
-        part[y, 1] = row_sum(off[y])
+        part[y, 0] = row_sum(on[y], scratch)
+        part[y, 1] = row_sum(off[y], scratch)
 
 
 @njit(cache=True, nogil=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
@@ -14,16 +15,18 @@ from ._stencil import row_abs_sum
 def ffi_kernel(p, ffi, inhibit, n_cell, threshold, enabled):
     # Σ |P| in float64: each row summed (_stencil.row_abs_sum), the rows in order.
     total = 0.0
+    scratch = np.empty(p.shape[1], np.float64)
     for y in range(p.shape[0]):
-        total += row_abs_sum(p[y])
+        total += row_abs_sum(p[y], scratch)
     ffi[0] = total / n_cell
     inhibit[0] = enabled and ffi[0] > threshold
 
 
 @njit(cache=True, nogil=True)
 def ffi_rows(y0, y1, part, p, ffi, inhibit, n_cell, threshold, enabled):
+    scratch = np.empty(p.shape[1], np.float64)
     for y in range(y0, y1):
-        part[y, 0] = row_abs_sum(p[y])
+        part[y, 0] = row_abs_sum(p[y], scratch)
 
 
 @njit(cache=True, nogil=True)

@@ -181,6 +181,18 @@ def copy_frame(src, dst):
 
 
 @njit(cache=True, nogil=True)
+def copy_frame2(src, dst, mirror):
+    """dst[...] = mirror[...] = src in one pass (a new input frame and its mirror slot)."""
+    a = src.reshape(-1)
+    b = dst.reshape(-1)
+    c = mirror.reshape(-1)
+    for k in range(a.shape[0]):
+        v = a[k]
+        b[k] = v
+        c[k] = v
+
+
+@njit(cache=True, nogil=True)
 def copy_rows(src, dst, y0, y1):
     """dst[y0:y1] = src[y0:y1] (the mirror copy of one band of a ring slot)."""
     copy_frame(src[y0:y1], dst[y0:y1])

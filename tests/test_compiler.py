@@ -80,10 +80,11 @@ def test_frame_sums_match_a_plain_float64_sum():
     rng = np.random.default_rng(1)
     for n in (0, 1, 7, 8, 9, 128, 1283):
         row = (rng.random(n) * 255 - 60).astype(np.float32)
+        scratch = np.empty(n)
         plain = float(sum(float(v) for v in row))
-        assert row_sum(row) == pytest.approx(plain, rel=1e-14, abs=1e-9)
-        assert row_abs_sum(row) == pytest.approx(float(sum(abs(float(v)) for v in row)),
-                                                 rel=1e-14, abs=1e-9)
+        assert row_sum(row, scratch) == pytest.approx(plain, rel=1e-14, abs=1e-9)
+        assert row_abs_sum(row, scratch) == pytest.approx(
+            float(sum(abs(float(v)) for v in row)), rel=1e-14, abs=1e-9)
 
 
 def plan_for(path, size=(24, 32), records=None):
