@@ -343,7 +343,8 @@ def test_a_second_process_loads_the_compiled_loop_from_the_cache(tmp_path):
         return float(out.stdout), sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*"))
 
     first, files = run()
-    assert any(f.endswith(".nbi") for f in files), files      # Numba cached the loop
+    if not os.environ.get("NUMBA_CACHE_DIR"):                  # (else Numba caches there)
+        assert any(f.endswith(".nbi") for f in files), files  # Numba cached the loop
     second, files_again = run()
     assert files_again == files                                # nothing new was compiled
     assert second < first
