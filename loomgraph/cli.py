@@ -73,6 +73,8 @@ def cmd_run(args) -> int:
     cleanly: the results so far are written, and the exit status is 130."""
     from . import load, live
     from .output import atomic_write_text, write_result
+    if args.fps is not None and not 0 < args.fps < float("inf"):
+        raise ParameterError(f"--fps {args.fps:g}: give a positive frame rate, e.g. --fps 30")
     graph = load(graph_path(args.graph), overrides=parse_sets(args.set))
     size = parse_size(args.size) or graph.size
     streaming = args.live or args.realtime or live.is_live(args.input)

@@ -119,7 +119,16 @@ class Plan:
 
 def memory_limit() -> int:
     value = os.environ.get("LOOMGRAPH_MEMORY_LIMIT")
-    return int(float(value)) if value else DEFAULT_MEMORY_LIMIT
+    if not value:
+        return DEFAULT_MEMORY_LIMIT
+    try:
+        limit = float(value)
+    except ValueError:
+        limit = float("nan")
+    if not limit > 0 or limit == float("inf"):
+        raise ResourceError(f"LOOMGRAPH_MEMORY_LIMIT={value!r}: give the limit in bytes as a "
+                            "positive number, e.g. 4e9")
+    return int(limit)
 
 
 def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]) -> Plan:

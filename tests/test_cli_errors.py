@@ -220,3 +220,9 @@ def test_a_real_process_prints_no_traceback(tmp_path, tpm_text):
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
     assert "did you mean 'denoise'" in proc.stderr
+
+
+@pytest.mark.parametrize("fps", ["0", "-5", "nan", "inf"])
+def test_a_frame_rate_that_is_not_positive(capsys, loom_npy, tmp_path, fps):
+    code, err = run_cli(capsys, "run", GRAPHS / "tpm.yaml", loom_npy, "--fps", fps, "--out", tmp_path)
+    assert_one_line_error(code, err, "--fps", "positive frame rate")

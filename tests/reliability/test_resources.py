@@ -67,8 +67,6 @@ def test_loomgraph_run_turns_the_memory_limit_into_one_line(tmp_path, capfd, mon
                  "--no-plot"]) == 0
 
 
-@pytest.mark.xfail(reason="loomgraph/plan.py reads LOOMGRAPH_MEMORY_LIMIT with int(float()) "
-                          "and a non-number ends in a ValueError traceback (issue-6 file)")
 def test_a_memory_limit_that_is_not_a_number_is_one_line(tmp_path, capfd, monkeypatch):
     monkeypatch.setenv("LOOMGRAPH_MEMORY_LIMIT", "lots")
     code = main(["run", "tpm", "stimulus:looming", "--out", str(tmp_path), "--quiet"])
