@@ -22,6 +22,7 @@ from loomgraph.cli import main
 from loomgraph.reproduce import Section
 
 from ..conftest import REPO
+from ..sweep.conftest import SLOW_SWEEP  # the sweep tests' eight one-second tasks
 
 
 class SmallDisk:
@@ -128,22 +129,6 @@ def test_reproduce_sections_on_a_full_disk(small_disk, monkeypatch, capfd):
     assert all(f"measured chapter99_{n}" in report for n in ("10_first", "20_second", "30_third"))
     for name in ("chapter99/sections/chapter99_10_first.json", "chapter99/chapter99_10_first_figure.png"):
         assert digest(out)[name] == first[name]
-
-
-SLOW_SWEEP = """\
-sweep: 1
-name: slow
-run: {size: [24, 32], mode: python}
-models:
-  D: {graph: tpm}
-  none:
-    graph: tpm
-    edits: [{remove: denoise_on}, {remove: denoise_off}]
-datasets:
-  loom:
-    stimulus: looming
-    params: {background_lum: [255, 191, 128, 64], approach_frames: 200, supersample: 1}
-"""
 
 
 def test_sweep_on_a_full_disk(small_disk, tmp_path):
