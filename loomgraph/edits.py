@@ -53,7 +53,8 @@ from typing import Any, ClassVar, Iterable
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from .errors import GraphFileError, RegistryError, did_you_mean
-from .graph import Graph, _build, _first_error
+from .graph import Graph, load_document
+from .schema import first_error
 from .registry import Registry
 from .yamlfile import Document, Loc, format_loc
 
@@ -192,7 +193,7 @@ def parse_edit(item: Any, doc: Document | None = None, loc: Loc = ()) -> _Edit:
         return model.model_validate(body)
     except ValidationError as exc:
         wrapped = _WRAP.get(kind)
-        err = _first_error(doc, exc, loc + (kind,),
+        err = first_error(doc, exc, loc + (kind,),
                            choices=[f.alias or n for n, f in model.model_fields.items()],
                            what="key")
         key_loc = _strip(loc + (kind,), err.key or "", wrapped) if wrapped else None
@@ -545,7 +546,7 @@ def apply_edits(graph: Graph, edits: Iterable[Any], *, name: str | None = None) 
     label = f"{graph.file} + {len(parsed)} edit{'s' if len(parsed) != 1 else ''}" if parsed \
         else graph.file
     try:
-        return _build(Document(data=data, file=label, lines={}), graph.registry)
+        return load_document(Document(data=data, file=label, lines={}), graph.registry)
     except GraphFileError as exc:
         index = _blame(state, exc.key)
         where = f" ({exc.key})" if exc.key else ""

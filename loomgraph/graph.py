@@ -14,44 +14,15 @@ from typing import Any, Iterable, Mapping
 
 from pydantic import ValidationError
 
-from . import schema
+from . import runtime, schema
 from .errors import GraphFileError, ParameterError, PortError, RegistryError, did_you_mean
+from .graph_types import INPUT_PORT, Edge, Node, PortRef
 from .layer import Context, Layer, LayerParams
 from .ports import Port
 from .registry import Registry, default_registry
+from .scheduler import execution_order
+from .shapes import check_shapes
 from .yamlfile import Document, Loc, parse_yaml, read_yaml
-
-INPUT_PORT = "value"  # the single port of a graph input
-
-
-@dataclass(frozen=True)
-class PortRef:
-    """One port in the graph: ``owner`` is a node name or a graph-input name."""
-
-    owner: str
-    port: str
-
-    def __str__(self) -> str:
-        return self.owner if self.port == INPUT_PORT else f"{self.owner}.{self.port}"
-
-
-@dataclass(frozen=True)
-class Edge:
-    src: PortRef
-    dst: PortRef
-    delay: int
-    loc: Loc
-
-
-@dataclass
-class Node:
-    name: str
-    layer: type[Layer]
-    params: LayerParams
-    raw_params: dict[str, Any]
-    loc: Loc
-    inputs: dict[str, Edge] = field(default_factory=dict)
-
 
 @dataclass
 class Graph:
@@ -111,8 +82,7 @@ class Graph:
 
     def run(self, frames, fps: float | None = None, **kwargs):
         """Run on frames; see :func:`loomgraph.runtime.run` for the options."""
-        from .runtime import run
-        return run(self, frames, fps=fps, **kwargs)
+        return runtime.run(self, frames, fps=fps, **kwargs)
 
 
 # --------------------------------------------------------------------------- loading
@@ -120,50 +90,13 @@ class Graph:
 def load(path: str | Path, *, registry: Registry | None = None,
          overrides: Mapping[str, Any] | None = None) -> Graph:
     """Load and validate a graph file."""
-    graph = _build(read_yaml(path), registry or default_registry())
+    graph = load_document(read_yaml(path), registry or default_registry())
     return _apply_overrides(graph, overrides) if overrides else graph
 
 
 def loads(text: str, *, file: str = "<string>", registry: Registry | None = None) -> Graph:
     """Load a graph from YAML text."""
-    return _build(parse_yaml(text, file), registry or default_registry())
-
-
-def _schema_choices(loc: Loc) -> list[str]:
-    """The keys allowed at ``loc`` in a graph file, for "did you mean"."""
-    models = {(): schema.GraphSpec, ("nodes", "*"): schema.NodeSpec,
-              ("nodes", "*", "inputs", "*"): schema.EdgeSpec}
-    pattern = tuple("*" if i % 2 else part for i, part in enumerate(loc))
-    model = models.get(pattern)
-    if model is None:
-        return []
-    return [f.alias or name for name, f in model.model_fields.items()]
-
-
-def _first_error(doc: Document, exc: ValidationError, prefix: Loc = (),
-                 choices: Iterable[str] | None = None, what: str = "key") -> GraphFileError:
-    """Turn the first pydantic error into one GraphFileError with line and key path."""
-    errors = exc.errors()
-    # an edge given as a mapping also fails the plain-string branch of the union
-    errors = [e for e in errors if e["type"] != "string_type"] or errors
-    # a misspelt key also shows up as a missing one: report the misspelling
-    err = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
-    # drop the names pydantic inserts for union members, e.g. ('inputs', 'x', 'str')
-    loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and (p in ("str", "EdgeSpec")
-                                                                      or "[" in p)))
-    full = prefix + loc
-    kind = err["type"]
-    if kind == "extra_forbidden":
-        name = str(loc[-1]) if loc else "?"
-        options = list(choices) if choices is not None else _schema_choices(full[:-1])
-        return doc.error(f"unknown {what} {name!r}{did_you_mean(name, options)}", full)
-    if kind == "missing":
-        return doc.error(f"missing required {what}", full)
-    got = err.get("input")
-    message = err["msg"]
-    if not isinstance(got, (dict, list)):
-        message += f" (got {got!r})"
-    return doc.error(message, full)
+    return load_document(parse_yaml(text, file), registry or default_registry())
 
 
 def _check_version(doc: Document) -> None:
@@ -178,12 +111,13 @@ def _check_version(doc: Document) -> None:
                         f"version {schema.FORMAT_VERSION}: upgrade loomgraph", ("loomgraph",))
 
 
-def _build(doc: Document, registry: Registry) -> Graph:
+def load_document(doc: Document, registry: Registry) -> Graph:
+    """Validate a parsed graph document and resolve it into a :class:`Graph`."""
     _check_version(doc)
     try:
         spec = schema.GraphSpec.model_validate(doc.data)
     except ValidationError as exc:
-        raise _first_error(doc, exc) from None
+        raise schema.first_error(doc, exc) from None
 
     size = None if spec.size == "native" else spec.size
     height, width = size or (0, 0)
@@ -214,8 +148,6 @@ def _build(doc: Document, registry: Registry) -> Graph:
                   document=doc, spec=spec, graph_params=graph_params, registry=registry)
     _resolve_edges(graph)
     _resolve_outputs(graph)
-    from .shapes import check_shapes
-    from .scheduler import execution_order
     check_shapes(graph)
     graph.order = execution_order(graph)
     for probe in graph.probes:
@@ -243,7 +175,7 @@ def _validate_params(doc: Document, layer: type[Layer], raw: dict[str, Any], loc
     try:
         return layer.Params.model_validate(raw)
     except ValidationError as exc:
-        raise _first_error(doc, exc, loc, choices=list(layer.Params.model_fields),
+        raise schema.first_error(doc, exc, loc, choices=list(layer.Params.model_fields),
                            what=f"parameter of layer {layer.name!r}") from None
 
 
@@ -336,6 +268,6 @@ def _apply_overrides(graph: Graph, overrides: Mapping[str, Any] | None) -> Graph
         node["params"][param_name] = value
     doc = Document(data=data, file=graph.document.file, lines=graph.document.lines)
     try:
-        return _build(doc, graph.registry)
+        return load_document(doc, graph.registry)
     except GraphFileError as exc:
         raise ParameterError(f"--set: {exc.bare_message}" + (f" ({exc.key})" if exc.key else "")) from None

@@ -11,15 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .plan import Arg, Plan
-
-
-def _view(arg: Arg, heads: np.ndarray):
-    buf = arg.buffer
-    h = buf.slot(heads[buf.index], arg.delay)
-    if arg.window is None:
-        return buf.data[h]
-    return buf.data[h:h + arg.window]
+from .plan import Plan, bind_arg, buffer_view
 
 
 def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True,
@@ -33,6 +25,10 @@ def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True
         for name, (buf, _) in plan.records.items()}
     kernels = [c.kernel if (jit or not hasattr(c.kernel, "py_func")) else c.kernel.py_func
                for c in plan.calls]
+
+    def view(arg):
+        return buffer_view(arg, heads)
+
     for i in range(n):
         t = t0 + i
         for buf in plan.buffers:
@@ -44,15 +40,7 @@ def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True
             if buf.mirrored:
                 buf.data[h + buf.depth] = buf.data[h]
         for call, kernel in zip(plan.calls, kernels):
-            args = []
-            for arg in call.args:
-                if arg.kind == "buf":
-                    args.append(_view(arg, heads))
-                elif arg.kind == "t":
-                    args.append(t)
-                else:
-                    args.append(arg.value)
-            kernel(*args)
+            kernel(*[bind_arg(arg, view=view, t=t) for arg in call.args])
             for buf in call.outputs:
                 if buf.mirrored:
                     h = heads[buf.index]

@@ -32,7 +32,8 @@ The compiled executor then fuses consecutive row passes of different layers
 into one loop over row bands (so a band stays in cache from one stage to the
 next) and runs the bands in parallel on large frames.  ``kernel`` stays the
 reference: the step-by-step executors call it, and the row form must give the
-same numbers bit for bit (:func:`loomgraph.fusion.check_row_form`).
+same numbers bit for bit (:func:`loomgraph.testing.check_row_form`).  A layer
+states its arithmetic once: its kernel runs its own row passes over all rows.
 """
 
 from __future__ import annotations
@@ -61,6 +62,26 @@ def param(default: Any, *, unit: str = "", doc: str = "", choice: bool = False, 
     """
     extra = {"unit": unit, "choice": choice}
     return Field(default, description=doc, json_schema_extra=extra, **bounds)
+
+
+def kernel_args(layer: type["Layer"], inputs, outputs, state: Mapping[str, Any], t,
+                constants) -> list:
+    """The arguments of ``layer.kernel`` in calling order — the one statement of the
+    calling convention: ``*inputs, *outputs, *state (in layer.state's order), [t,]
+    *constants``.  A row pass takes ``(y0, y1, part, *these)`` and a finish
+    ``(part, *these)``.  ``state`` maps each state name to its value; ``t`` is
+    passed only when the layer uses the frame index."""
+    args = [*inputs, *outputs, *(state[name] for name in layer.state)]
+    if layer.uses_frame_index:
+        args.append(t)
+    args += list(constants)
+    return args
+
+
+def kernel_arity(layer: type["Layer"], constants) -> int:
+    """How many arguments the calling convention passes to ``layer.kernel``."""
+    return len(kernel_args(layer, layer.inputs, layer.outputs, dict.fromkeys(layer.state), None,
+                           constants))
 
 
 @dataclass(frozen=True)

@@ -34,7 +34,8 @@ import numba
 import numpy as np
 
 from . import fusion
-from .plan import Plan
+from .plan import Plan, bind_arg, buffer_view
+from .rings import check_memory, slot_count
 
 MIN_GAIN = 1.15          # a parallel strategy must promise at least this speed-up
 MAX_STAGES = 4
@@ -66,17 +67,34 @@ def step_calls(step) -> list[int]:
         list(dict.fromkeys(c for c, _ in step.passes))
 
 
+@dataclass
+class Stages:
+    """Which pipeline stage each call and each buffer's producer belongs to."""
+
+    of_call: dict[int, int]
+    of_buffer: dict[int, int]     # buffer index -> the stage of the call writing it (0: an input)
+
+    def read_offset(self, ci: int, arg) -> int:
+        """How many slots behind its ring's head call ``ci`` reads ``arg``: its delay
+        plus the stage gap (a later stage sees an earlier stage's frame one step later)."""
+        return arg.delay + self.of_call.get(ci, 0) - self.of_buffer.get(arg.buffer.index, 0)
+
+
+def assign_stages(plan: Plan, steps, stages: list[int] | None = None) -> Stages | None:
+    """The stage of every call, given each step's stage (default: all in stage 0);
+    None if the passes of one layer fall in different stages."""
+    stages = list(stages) if stages else [0] * len(steps)
+    of_call: dict[int, int] = {}
+    for step, stage in zip(steps, stages):
+        for ci in step_calls(step):
+            if of_call.setdefault(ci, stage) != stage:
+                return None
+    of_buffer = {b.index: of_call.get(ci, 0) for ci, c in enumerate(plan.calls) for b in c.outputs}
+    return Stages(of_call, of_buffer)
+
+
 def _views(plan: Plan, call):
-    from .interpreter import _view
-    args = []
-    for arg in call.args:
-        if arg.kind == "buf":
-            args.append(_view(arg, plan.heads))
-        elif arg.kind == "t":
-            args.append(1)
-        else:
-            args.append(arg.value)
-    return args
+    return [bind_arg(arg, view=lambda a: buffer_view(a, plan.heads), t=1) for arg in call.args]
 
 
 def measure_steps(plan: Plan, steps, repeat: int = 2) -> list[float]:
@@ -118,20 +136,15 @@ def measure_steps(plan: Plan, steps, repeat: int = 2) -> list[float]:
 
 
 def _stage_valid(plan: Plan, steps, stages: list[int]) -> bool:
-    """No layer split across stages; backward delay edges deep enough."""
-    stage_of_call = {}
-    for step, stage in zip(steps, stages):
-        for ci in step_calls(step):
-            if stage_of_call.setdefault(ci, stage) != stage:
-                return False
-    producer = {b.index: stage_of_call[ci] for ci, c in enumerate(plan.calls) for b in c.outputs}
+    """No layer split across stages; backward delay edges deep enough (a value read
+    from a later stage must be at least one frame old when it is read)."""
+    staging = assign_stages(plan, steps, stages)
+    if staging is None:
+        return False
     for ci, call in enumerate(plan.calls):
-        m = stage_of_call[ci]
         for arg in call.args:
-            if arg.kind != "buf":
-                continue
-            j = producer.get(arg.buffer.index, 0)
-            if m < j and arg.delay < j - m + 1:
+            if arg.kind == "buf" and staging.of_call[ci] < staging.of_buffer.get(arg.buffer.index, 0) \
+                    and staging.read_offset(ci, arg) < 1:
                 return False
     return True
 
@@ -191,33 +204,28 @@ def choose(plan: Plan, steps, *, workers: int | None = None, chunk: int = 16,
 def pipeline_depths(plan: Plan, steps, stages: list[int]) -> dict[int, int]:
     """The ring depth each buffer needs under a pipeline: max over readers of
     (delay + stage gap) + window."""
-    stage_of_call = {ci: st for step, st in zip(steps, stages) for ci in step_calls(step)}
-    producer = {b.index: stage_of_call[ci] for ci, c in enumerate(plan.calls) for b in c.outputs}
+    staging = assign_stages(plan, steps, stages)
     need = {b.index: b.depth for b in plan.buffers}
     for ci, call in enumerate(plan.calls):
-        m = stage_of_call[ci]
         for arg in call.args:
             if arg.kind == "buf":
-                j = producer.get(arg.buffer.index, 0)
                 need[arg.buffer.index] = max(need[arg.buffer.index],
-                                             arg.delay + (m - j) + (arg.window or 1))
+                                             staging.read_offset(ci, arg) + (arg.window or 1))
     return need
 
 
 def deepen(plan: Plan, depths: dict[int, int]) -> None:
     """Give buffers more ring slots (the plan must be at its start: all zero)."""
-    from .plan import ResourceError, memory_limit
     grown = []
     total = 0
     for buf in plan.buffers:
         depth = max(buf.depth, depths.get(buf.index, buf.depth))
-        slots = 2 * depth if buf.windowed and depth > 1 else depth
+        slots = slot_count(depth, buf.windowed)
         total += slots * buf.data[0].nbytes
         grown.append((buf, depth, slots))
-    if total > memory_limit():
-        raise ResourceError(f"{plan.graph.file}: the pipelined loop needs {total / 2**20:.1f} MiB "
-                            f"of ring buffers, over LOOMGRAPH_MEMORY_LIMIT; use --serial or a "
-                            "smaller --size")
+    check_memory(total, lambda need, limit: (
+        f"{plan.graph.file}: the pipelined loop needs {need / 2**20:.1f} MiB of ring buffers, "
+        f"over LOOMGRAPH_MEMORY_LIMIT ({limit / 2**20:.1f} MiB); use --serial or a smaller --size"))
     for buf, depth, slots in grown:
         if depth > buf.depth:
             buf.depth = depth

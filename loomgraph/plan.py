@@ -9,8 +9,12 @@ reads through a *window* is stored as a *mirrored* ring of ``2·D`` slots: the
 new value is also copied to ``h + D``, so that ``buf[h + d : h + d + w]`` is a
 contiguous view of the last ``w`` values, newest first, for any ``d + w ≤ D``
 — no copies of windows are ever made.  Ports read only through delays need no
-mirror and keep ``D`` slots.  A port of depth 1 is one slot, written in place.
-All slots start at zero, so a delayed value before the clip starts is 0.
+mirror and keep ``D`` slots.  A port of depth 1 is one slot, written in place
+(the slot count is :func:`loomgraph.rings.slot_count`).  All slots start at
+zero, so a delayed value before the clip starts is 0.
+
+What a kernel argument is at a frame (a slot or window of a ring, the frame
+index, a state array or a constant) is :func:`bind_arg`, used by every executor.
 
 Both executors (:mod:`loomgraph.interpreter` and :mod:`loomgraph.compiler`)
 run the same :class:`Plan`, so they move exactly the same data.
@@ -18,22 +22,20 @@ run the same :class:`Plan`, so they move exactly the same data.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
 from .errors import LoomgraphError
-from .graph import INPUT_PORT, Graph, PortRef
-from .layer import Context
+from .graph_types import INPUT_PORT, PortRef
+from .layer import Context, kernel_args
+from .rings import DEFAULT_MEMORY_LIMIT, ResourceError, check_memory, memory_limit, ring_nbytes  # noqa: F401
 from .scheduler import buffer_depths
-from .shapes import bind_shape
+from .shapes import bind_port, bind_shape
 
-DEFAULT_MEMORY_LIMIT = 4 * 2**30  # bytes of ring buffers and state; LOOMGRAPH_MEMORY_LIMIT overrides
-
-
-class ResourceError(LoomgraphError):
-    """The buffers a graph needs exceed the configured memory limit."""
+if TYPE_CHECKING:
+    from .graph import Graph
 
 
 @dataclass
@@ -117,18 +119,24 @@ class Plan:
         return sum(b.data.nbytes for b in self.buffers)
 
 
-def memory_limit() -> int:
-    value = os.environ.get("LOOMGRAPH_MEMORY_LIMIT")
-    if not value:
-        return DEFAULT_MEMORY_LIMIT
-    try:
-        limit = float(value)
-    except ValueError:
-        limit = float("nan")
-    if not limit > 0 or limit == float("inf"):
-        raise ResourceError(f"LOOMGRAPH_MEMORY_LIMIT={value!r}: give the limit in bytes as a "
-                            "positive number, e.g. 4e9")
-    return int(limit)
+def buffer_view(arg: Arg, heads: np.ndarray):
+    """The slot (or window of slots) of a ring that ``arg`` reads, given the heads."""
+    buf = arg.buffer
+    h = buf.slot(heads[buf.index], arg.delay)
+    if arg.window is None:
+        return buf.data[h]
+    return buf.data[h:h + arg.window]
+
+
+def bind_arg(arg: Arg, *, view: Callable[[Arg], object], t, constant=None):
+    """What a kernel argument is at one frame: ``view(arg)`` for a ring (``buf``),
+    ``t`` for the frame index, else its value (``constant(arg)`` when given: the
+    compiler passes the name it gives the value)."""
+    if arg.kind == "buf":
+        return view(arg)
+    if arg.kind == "t":
+        return t
+    return constant(arg) if constant is not None else arg.value
 
 
 def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]) -> Plan:
@@ -137,25 +145,18 @@ def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]
     depths = buffer_depths(graph, context)
     buffers: list[PortBuffer] = []
     by_ref: dict[PortRef, PortBuffer] = {}
-    total = 0
-    planned = []
-    windowed = _windowed_ports(graph, context)
-    for ref, bp in depths.items():
-        shape = bind_shape(graph, ref, context.height, context.width)
-        slots = 2 * bp.depth if bp.depth > 1 and ref in windowed else bp.depth
-        nbytes = slots * int(np.prod(shape)) * graph.port(ref).dtype.itemsize
-        total += nbytes
-        planned.append((ref, bp.depth, shape, slots))
-    limit = memory_limit()
-    if total > limit:
-        raise ResourceError(
-            f"{graph.file}: the ring buffers need {total / 2**20:.1f} MiB at "
-            f"{context.height}x{context.width}, over the limit of {limit / 2**20:.1f} MiB; use a "
-            "smaller --size, shorter delays/windows, or raise LOOMGRAPH_MEMORY_LIMIT (bytes)")
-    for ref, depth, shape, slots in planned:
-        data = np.zeros((slots,) + shape, dtype=graph.port(ref).dtype)
-        buf = PortBuffer(ref=ref, index=len(buffers), depth=depth, data=data, shape=shape,
-                         windowed=ref in windowed)
+    planned = [(ref, bp, bind_shape(graph, ref, context.height, context.width))
+               for ref, bp in depths.items()]
+    total = sum(ring_nbytes(bp.depth, bp.windowed, shape, graph.port(ref).dtype)
+                for ref, bp, shape in planned)
+    check_memory(total, lambda need, limit: (
+        f"{graph.file}: the ring buffers need {need / 2**20:.1f} MiB at "
+        f"{context.height}x{context.width}, over the limit of {limit / 2**20:.1f} MiB; use a "
+        "smaller --size, shorter delays/windows, or raise LOOMGRAPH_MEMORY_LIMIT (bytes)"))
+    for ref, bp, shape in planned:
+        data = np.zeros((bp.slots,) + shape, dtype=graph.port(ref).dtype)
+        buf = PortBuffer(ref=ref, index=len(buffers), depth=bp.depth, data=data, shape=shape,
+                         windowed=bp.windowed)
         buffers.append(buf)
         by_ref[ref] = buf
 
@@ -163,33 +164,28 @@ def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]
     for name in graph.order:
         node = graph.nodes[name]
         layer = node.layer
-        args: list[Arg] = []
         inputs: dict[str, Arg] = {}
         for port_name, port in layer.inputs.items():
             window = layer.window_of(port_name, node.params, context)
             edge = node.inputs.get(port_name)
             if edge is None:
-                shape = bind_shape_input(port, context)
+                shape = bind_port(port, context.height, context.width, f"{name}.{port_name}")
                 zeros = np.zeros(((window,) if window else ()) + shape, dtype=port.dtype)
-                args.append(Arg("array", value=zeros))
+                inputs[port_name] = Arg("array", value=zeros)
             else:
-                args.append(Arg("buf", buffer=by_ref[edge.src], delay=edge.delay, window=window))
-            inputs[port_name] = args[-1]
-        outputs = []
-        for port_name in layer.outputs:
-            buf = by_ref[PortRef(name, port_name)]
-            args.append(Arg("buf", buffer=buf))
-            outputs.append(buf)
+                inputs[port_name] = Arg("buf", buffer=by_ref[edge.src], delay=edge.delay,
+                                        window=window)
+        outputs = [by_ref[PortRef(name, port_name)] for port_name in layer.outputs]
         state = layer.initial_state(node.params, context)
         for state_name in layer.state:
             if state_name not in state:
                 raise LoomgraphError(f"layer {layer.name!r}: initial_state() gave no array {state_name!r}")
-            value = np.ascontiguousarray(state[state_name])
-            args.append(Arg("array", value=value, initial=value.copy()))
-        if layer.uses_frame_index:
-            args.append(Arg("t"))
-        for value in layer.constants(node.params, context):
-            args.append(Arg("const", value=value))
+        state_args = {n: Arg("array", value=np.ascontiguousarray(state[n])) for n in layer.state}
+        for arg in state_args.values():
+            arg.initial = arg.value.copy()
+        args = kernel_args(layer, inputs.values(), [Arg("buf", buffer=b) for b in outputs],
+                           state_args, Arg("t"),
+                           [Arg("const", value=v) for v in layer.constants(node.params, context)])
         part = None
         if layer.has_row_form():
             part = np.zeros((context.height + 1, max(1, int(layer.row_partials))), np.float64)
@@ -207,21 +203,6 @@ def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]
             plan.records[name] = (by_ref[ref], delay)
     _ensure_record_depth(plan)
     return plan
-
-
-def _windowed_ports(graph: Graph, context: Context) -> set[PortRef]:
-    """Ports that some consumer reads through a window (these need a mirrored ring)."""
-    found = set()
-    for edge in graph.edges:
-        node = graph.nodes[edge.dst.owner]
-        if node.layer.window_of(edge.dst.port, node.params, context):
-            found.add(edge.src)
-    return found
-
-
-def bind_shape_input(port, context: Context) -> tuple[int, ...]:
-    return tuple(context.height if d == "H" else context.width if d == "W" else d
-                 for d in port.symbolic_shape)
 
 
 def _ensure_record_depth(plan: Plan) -> None:

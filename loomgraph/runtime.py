@@ -12,14 +12,17 @@ import signal
 import threading
 import time
 import weakref
-from typing import Any, Callable, Iterable, Mapping
+from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping
 
 import numpy as np
 
+from . import compiler, interpreter, media
 from .errors import InputError, ParameterError
-from .graph import Graph
 from .plan import build_plan
 from .result import Result
+
+if TYPE_CHECKING:
+    from .graph import Graph
 
 MODES = ("compiled", "interpreted", "python")
 
@@ -37,7 +40,6 @@ def _block_stream(graph: Graph, frames, size, source_name: str, chunk: int):
 
     An array (or a source backed by one) is converted a block at a time;
     any other iterable frame by frame, then stacked."""
-    from . import media
     if len(graph.inputs) != 1:
         raise ParameterError(f"graph {graph.name!r} has {len(graph.inputs)} inputs; run() feeds one")
     kind = next(iter(graph.inputs.values())).kind
@@ -187,7 +189,6 @@ def _acquire(graph: Graph, key, context, records, mode, fuse, parallel, chunk):
             plan.reset()
             return plan, executor
     plan = build_plan(graph, context, records)
-    from . import compiler, interpreter
     if mode == "compiled" and compiler.can_compile(plan):
         executor = compiler.compile_plan(plan, fuse=fuse, parallel=parallel, chunk=chunk)
     else:

@@ -4,7 +4,8 @@ A cycle is legal only through an edge with ``delay >= 1``: the zero-delay
 edges must form a DAG, which is sorted topologically (ties broken by the order
 of the nodes in the file, so the order is deterministic).  Every port that a
 consumer reads with a delay or a window gets a ring buffer whose depth is the
-largest ``delay + window`` asked of it.
+largest ``delay + window`` asked of it; how many slots that ring holds is
+:func:`loomgraph.rings.slot_count`.
 """
 
 from __future__ import annotations
@@ -15,10 +16,13 @@ from typing import TYPE_CHECKING
 import networkx as nx
 
 from .errors import ScheduleError
+from .graph_types import INPUT_PORT, PortRef
+from .rings import ring_nbytes, slot_count
+from .shapes import bind_shape
 from .yamlfile import format_loc
 
 if TYPE_CHECKING:
-    from .graph import Graph, PortRef
+    from .graph import Graph
     from .layer import Context
 
 
@@ -60,18 +64,24 @@ def execution_order(graph: "Graph") -> list[str]:
 
 @dataclass(frozen=True)
 class BufferPlan:
-    """The ring buffer of one port: ``depth`` frames of history (1 = current only)."""
+    """The ring buffer of one port: ``depth`` frames of history (1 = current only);
+    ``windowed``: some consumer reads it through a window (a mirrored ring)."""
 
-    ref: "PortRef"
+    ref: PortRef
     depth: int
     readers: tuple[str, ...]
+    windowed: bool = False
+
+    @property
+    def slots(self) -> int:
+        return slot_count(self.depth, self.windowed)
 
 
-def buffer_depths(graph: "Graph", context: "Context") -> dict["PortRef", BufferPlan]:
+def buffer_depths(graph: "Graph", context: "Context") -> dict[PortRef, BufferPlan]:
     """Depth of every port's ring buffer: max over consumers of delay + window."""
-    from .graph import INPUT_PORT, PortRef
     needs: dict[PortRef, int] = {}
     readers: dict[PortRef, list[str]] = {}
+    windowed: set[PortRef] = set()
     for name in graph.inputs:
         needs[PortRef(name, INPUT_PORT)] = 1
     for node in graph.nodes.values():
@@ -79,20 +89,23 @@ def buffer_depths(graph: "Graph", context: "Context") -> dict["PortRef", BufferP
             needs[PortRef(node.name, port)] = 1
     for edge in graph.edges:
         node = graph.nodes[edge.dst.owner]
-        window = node.layer.window_of(edge.dst.port, node.params, context) or 1
+        declared = node.layer.window_of(edge.dst.port, node.params, context)
+        window = declared or 1
         if window < 1:
             raise ScheduleError(f"node {node.name!r}: window of input {edge.dst.port!r} is "
                                 f"{window}; it must be at least 1", file=graph.file)
+        if declared:
+            windowed.add(edge.src)
         needs[edge.src] = max(needs[edge.src], edge.delay + window)
         desc = f"{edge.dst}" + (f" (delay {edge.delay})" if edge.delay else "") + \
                (f" (window {window})" if window > 1 else "")
         readers.setdefault(edge.src, []).append(desc)
-    return {ref: BufferPlan(ref, depth, tuple(readers.get(ref, ()))) for ref, depth in needs.items()}
+    return {ref: BufferPlan(ref, depth, tuple(readers.get(ref, ())), ref in windowed)
+            for ref, depth in needs.items()}
 
 
 def describe_schedule(graph: "Graph", context: "Context") -> str:
     """Human-readable order, delay edges and ring buffers (for `loomgraph schedule`)."""
-    from .shapes import bind_shape
     lines = [f"graph {graph.name}  ({graph.file})",
              f"context: fps={context.fps:g}, size={context.height}x{context.width}, "
              f"dt={context.dt_ms:.3f} ms", "", "order:"]
@@ -109,18 +122,12 @@ def describe_schedule(graph: "Graph", context: "Context") -> str:
     total = 0
     for ref, plan in plans.items():
         shape = bind_shape(graph, ref, context.height, context.width)
-        nbytes = _nbytes(graph, ref, shape, plan.depth)
-        total += nbytes
+        total += ring_nbytes(plan.depth, plan.windowed, shape, graph.port(ref).dtype)
         if plan.depth > 1:
-            lines.append(f"  {ref}: depth {plan.depth} × {shape}, read by " + ", ".join(plan.readers))
+            mirror = f" ({plan.slots} slots, mirrored)" if plan.slots > plan.depth else ""
+            lines.append(f"  {ref}: depth {plan.depth} × {shape}{mirror}, read by " +
+                         ", ".join(plan.readers))
     if all(p.depth == 1 for p in plans.values()):
         lines.append("  (none)")
     lines.append(f"\nbuffer memory: {total / 1e6:.2f} MB")
     return "\n".join(lines)
-
-
-def _nbytes(graph, ref, shape, depth) -> int:
-    import numpy as np
-    port = graph.port(ref)
-    size = int(np.prod(shape)) * port.dtype.itemsize
-    return size * (2 * depth if depth > 1 else 1)

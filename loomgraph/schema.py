@@ -27,9 +27,14 @@
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Iterable, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from .errors import GraphFileError, did_you_mean
+
+if TYPE_CHECKING:
+    from .yamlfile import Document, Loc
 
 FORMAT_VERSION = 1
 
@@ -82,3 +87,41 @@ class GraphSpec(Strict):
     @classmethod
     def _none_is_empty(cls, value: Any) -> Any:
         return {} if value is None else value
+
+
+# --------------------------------------------------------------------------- errors
+
+def _schema_choices(loc: Loc) -> list[str]:
+    """The keys allowed at ``loc`` in a graph file, for "did you mean"."""
+    models = {(): GraphSpec, ("nodes", "*"): NodeSpec, ("nodes", "*", "inputs", "*"): EdgeSpec}
+    pattern = tuple("*" if i % 2 else part for i, part in enumerate(loc))
+    model = models.get(pattern)
+    if model is None:
+        return []
+    return [f.alias or name for name, f in model.model_fields.items()]
+
+
+def first_error(doc: Document, exc: ValidationError, prefix: Loc = (),
+                choices: Iterable[str] | None = None, what: str = "key") -> GraphFileError:
+    """Turn the first pydantic error into one GraphFileError with line and key path."""
+    errors = exc.errors()
+    # an edge given as a mapping also fails the plain-string branch of the union
+    errors = [e for e in errors if e["type"] != "string_type"] or errors
+    # a misspelt key also shows up as a missing one: report the misspelling
+    err = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
+    # drop the names pydantic inserts for union members, e.g. ('inputs', 'x', 'str')
+    loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and (p in ("str", "EdgeSpec")
+                                                                      or "[" in p)))
+    full = prefix + loc
+    kind = err["type"]
+    if kind == "extra_forbidden":
+        name = str(loc[-1]) if loc else "?"
+        options = list(choices) if choices is not None else _schema_choices(full[:-1])
+        return doc.error(f"unknown {what} {name!r}{did_you_mean(name, options)}", full)
+    if kind == "missing":
+        return doc.error(f"missing required {what}", full)
+    got = err.get("input")
+    message = err["msg"]
+    if not isinstance(got, (dict, list)):
+        message += f" (got {got!r})"
+    return doc.error(message, full)

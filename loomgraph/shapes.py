@@ -14,7 +14,8 @@ from typing import TYPE_CHECKING
 from .errors import PortError
 
 if TYPE_CHECKING:
-    from .graph import Graph, PortRef
+    from .graph import Graph
+    from .graph_types import PortRef
 
 GRAPH = "<graph>"
 
@@ -88,11 +89,10 @@ def check_shapes(graph: "Graph") -> dict:
     return {"uf": uf}
 
 
-def bind_shape(graph: "Graph", ref: "PortRef", height: int, width: int) -> tuple[int, ...]:
-    """The concrete shape of an output port (or graph input) at a frame size."""
-    shape = graph.port(ref).symbolic_shape
+def bind_port(port, height: int, width: int, name: str = "") -> tuple[int, ...]:
+    """The concrete shape of a port at a frame size: ``H`` → height, ``W`` → width."""
     out = []
-    for d in shape:
+    for d in port.symbolic_shape:
         if isinstance(d, int):
             out.append(d)
         elif d == "H":
@@ -100,6 +100,11 @@ def bind_shape(graph: "Graph", ref: "PortRef", height: int, width: int) -> tuple
         elif d == "W":
             out.append(width)
         else:
-            raise PortError(f"port {ref} uses shape symbol {d!r}, which this version cannot bind; "
-                            "use H, W or a fixed size")
+            raise PortError(f"port {name or port.describe()} uses shape symbol {d!r}, which this "
+                            "version cannot bind; use H, W or a fixed size")
     return tuple(out)
+
+
+def bind_shape(graph: "Graph", ref: "PortRef", height: int, width: int) -> tuple[int, ...]:
+    """The concrete shape of an output port (or graph input) at a frame size."""
+    return bind_port(graph.port(ref), height, width, str(ref))

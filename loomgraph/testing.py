@@ -11,6 +11,10 @@ It checks the declarations (as the registry does), that the kernel takes the
 arguments of the calling convention, that it overwrites every output, that it
 is deterministic, and that the compiled kernel and its pure-Python source
 agree.  It raises AssertionError naming the first problem.
+
+A layer with a row form also calls :func:`check_row_form`, which checks that
+the row passes give exactly the kernel's numbers however the rows are split
+into bands.
 """
 
 from __future__ import annotations
@@ -20,13 +24,15 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .layer import Context, Layer
+from .fusion import validate_row_form
+from .layer import Context, Layer, kernel_args, kernel_arity
 from .ports import Port
 from .registry import check_layer_class
+from .shapes import bind_port
 
 
 def _shape(port: Port, ctx: Context) -> tuple[int, ...]:
-    return tuple(ctx.height if d == "H" else ctx.width if d == "W" else d for d in port.symbolic_shape)
+    return bind_port(port, ctx.height, ctx.width)
 
 
 def _random_value(port: Port, shape, rng) -> np.ndarray:
@@ -54,10 +60,7 @@ def call_kernel(layer: type[Layer], params, ctx: Context, inputs, *, t: int = 5,
         out[...] = np.nan if port.dtype.kind == "f" else 0
         outputs.append(out)
     state = dict(state) if state is not None else layer.initial_state(params, ctx)
-    args: list[Any] = [*inputs, *outputs, *[state[n] for n in layer.state]]
-    if layer.uses_frame_index:
-        args.append(t)
-    args += list(layer.constants(params, ctx))
+    args = kernel_args(layer, inputs, outputs, state, t, layer.constants(params, ctx))
     kernel = layer.kernel.py_func if python and hasattr(layer.kernel, "py_func") else layer.kernel
     kernel(*args)
     return outputs
@@ -73,8 +76,7 @@ def check_layer(layer: type[Layer], *, params: Mapping[str, Any] | None = None,
     missing = [n for n in layer.state if n not in state]
     assert not missing, f"{layer.name}: initial_state() lacks {missing}"
 
-    n_args = len(layer.inputs) + len(layer.outputs) + len(layer.state) + \
-        int(layer.uses_frame_index) + len(layer.constants(p, ctx))
+    n_args = kernel_arity(layer, layer.constants(p, ctx))
     func = getattr(layer.kernel, "py_func", layer.kernel)
     sig = inspect.signature(func)
     if not any(q.kind == q.VAR_POSITIONAL for q in sig.parameters.values()):
@@ -100,3 +102,41 @@ def check_layer(layer: type[Layer], *, params: Mapping[str, Any] | None = None,
 
 def _copy(state: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
     return {k: np.array(v, copy=True) for k, v in state.items()}
+
+
+def check_row_form(layer, *, params=None, size=(7, 9), fps: float = 30.0, seed: int = 0,
+                   bands=(1, 2, 3)) -> None:
+    """Check that a layer's row form gives exactly what its kernel gives.
+
+    Runs the kernel once and the row passes with the rows split into each of
+    ``bands`` bands, on random inputs; raises AssertionError on any difference
+    (bit for bit).  Plugin authors call it from a test next to :func:`check_layer`.
+    """
+    validate_row_form(layer)
+    assert layer.has_row_form(), f"{layer.name}: no jitted row form"
+    p = layer.Params.model_validate(dict(params or {}))
+    ctx = Context(fps=fps, height=size[0], width=size[1])
+    rng = np.random.default_rng(seed)
+    inputs = make_inputs(layer, p, ctx, rng)
+    for i, port in enumerate(layer.inputs.values()):   # signed, sparse values as well
+        if inputs[i].dtype.kind == "f":
+            inputs[i] = inputs[i] - np.float32(96.0)
+            inputs[i][rng.random(inputs[i].shape) < 0.3] = 0
+    t = 5
+    expected = call_kernel(layer, p, ctx, inputs, t=t)
+    for n_bands in bands:
+        outputs = [np.full_like(e, np.nan) if e.dtype.kind == "f" else np.zeros_like(e)
+                   for e in expected]
+        args = kernel_args(layer, inputs, outputs, layer.initial_state(p, ctx), t,
+                           layer.constants(p, ctx))
+        part = np.zeros((ctx.height + 1, max(1, layer.row_partials)), np.float64)
+        edges = [ctx.height * b // n_bands for b in range(n_bands + 1)]
+        for rp in layer.rows:
+            for y0, y1 in zip(edges[:-1], edges[1:]):
+                rp.kernel(y0, y1, part, *args)
+            if rp.finish is not None:
+                rp.finish(part, *args)
+        for name, a, b in zip(layer.outputs, expected, outputs):
+            same = np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
+            assert same, (f"{layer.name}: row form output {name!r} differs from the kernel's "
+                          f"with {n_bands} band(s)")

@@ -9,12 +9,13 @@ import pytest
 from numba import njit
 
 import loomgraph
-from loomgraph import compiler, fusion, media, parallel
+from loomgraph import codegen, compiler, fusion, media, parallel
 from loomgraph.layer import Layer, RowPass
 from loomgraph.plan import build_plan
 from loomgraph.ports import Port
 from loomgraph.registry import default_registry
 from loomgraph.stimuli import generate
+from loomgraph.testing import check_row_form
 
 from .conftest import GRAPHS, REPO
 
@@ -37,7 +38,7 @@ def test_row_form_gives_the_kernels_numbers_bit_for_bit(name):
     layer = REGISTRY.get(name)
     for params in [{}] + VARIANTS.get(name, []):
         for size in ((1, 1), (2, 5), (5, 2), (7, 9), (24, 32)):
-            fusion.check_row_form(layer, params=params, size=size, bands=(1, 2, 3, size[0]))
+            check_row_form(layer, params=params, size=size, bands=(1, 2, 3, size[0]))
 
 
 # The kernels as first written (before they were made faster): the optimised kernels must
@@ -265,7 +266,7 @@ def test_choose_picks_frames_for_a_memoryless_graph_and_serial_when_it_does_not_
 def test_large_frames_choose_the_parallel_loop():
     assert compiler.band_count(400, 400, parallel=False) == 10
     _, plan = plan_for(GRAPHS / "tpm.yaml", size=(400, 400))
-    source = compiler._Source(plan, fusion.plan_steps(plan), "bands", workers=2).build()
+    source = codegen.LoopSource(plan, fusion.plan_steps(plan), "bands", workers=2).build()
     assert "for band in prange(nb):" in source and "parallel=True" in source
     _, small = plan_for(GRAPHS / "tpm.yaml", size=(24, 32))
     assert not compiler.compile_plan(small).parallel

@@ -19,7 +19,8 @@ from pydantic import BaseModel, ValidationError
 
 from ..edits import EditError, apply_edits, format_edits, parse_edits
 from ..errors import GraphFileError, LoomgraphError, ParameterError, did_you_mean
-from ..graph import Graph, _first_error, load
+from ..graph import Graph, load
+from ..schema import first_error
 from ..yamlfile import Document, Loc, read_yaml
 from . import schema
 from .datasets import DatasetProblem, Item, expand
@@ -108,7 +109,7 @@ def _validate(doc: Document, model: type[BaseModel], data: Any, prefix: Loc = ()
         err = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
         holder = _model_at(model, tuple(err["loc"][:-1]))
         choices = schema.model_keys(holder) if holder else []
-        raise _first_error(doc, exc, prefix, choices=choices) from None
+        raise first_error(doc, exc, prefix, choices=choices) from None
 
 
 def _resolve_graph(text: str, base_dir: Path) -> Path:
@@ -239,7 +240,7 @@ def _points(doc: Document, spec: schema.SweepSpec, models: dict[str, Graph]) -> 
                     try:
                         kind, model = parse_distribution(key, dist)
                     except ValidationError as exc:
-                        raise _first_error(doc, exc, loc + ("random", "space", key)) from None
+                        raise first_error(doc, exc, loc + ("random", "space", key)) from None
                     parsed.random.space[key] = model
             block_pts = block_points(i, parsed)
         except SpaceProblem as exc:
