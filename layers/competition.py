@@ -18,7 +18,21 @@ MODES = {"competition": COMPETITION, "sum": SUM, "subtractive": SUBTRACTIVE}
 
 
 @njit(cache=True, nogil=True)
-def _compete(total_on, total_off, mp, ss_on, ss_off, mode, c_min_floor, w_min):
+def competition_rows(y0, y1, part, on, off, mp, ss_on, ss_off, mode, c_min_floor, w_min):
+    # Σ over the frame in float64: each row summed (_stencil.row_sum), the rows in order.
+    scratch = np.empty(on.shape[1], np.float64)
+    for y in range(y0, y1):
+        part[y, 0] = row_sum(on[y], scratch)
+        part[y, 1] = row_sum(off[y], scratch)
+
+
+@njit(cache=True, nogil=True)
+def competition_finish(part, on, off, mp, ss_on, ss_off, mode, c_min_floor, w_min):
+    total_on = 0.0
+    total_off = 0.0
+    for y in range(part.shape[0] - 1):
+        total_on += part[y, 0]
+        total_off += part[y, 1]
     ss_on[0] = total_on
     ss_off[0] = total_off
     if mode == 1:      # SUM
@@ -37,32 +51,11 @@ def _compete(total_on, total_off, mp, ss_on, ss_off, mode, c_min_floor, w_min):
 
 @njit(cache=True, nogil=True)
 def competition_kernel(on, off, mp, ss_on, ss_off, mode, c_min_floor, w_min):
-    # Σ over the frame in float64: each row summed (_stencil.row_sum), the rows in order.
-    total_on = 0.0
-    total_off = 0.0
-    scratch = np.empty(on.shape[1], np.float64)
-    for y in range(on.shape[0]):
-        total_on += row_sum(on[y], scratch)
-        total_off += row_sum(off[y], scratch)
-    _compete(total_on, total_off, mp, ss_on, ss_off, mode, c_min_floor, w_min)
-
-
-@njit(cache=True, nogil=True)
-def competition_rows(y0, y1, part, on, off, mp, ss_on, ss_off, mode, c_min_floor, w_min):
-    scratch = np.empty(on.shape[1], np.float64)
-    for y in range(y0, y1):
-        part[y, 0] = row_sum(on[y], scratch)
-        part[y, 1] = row_sum(off[y], scratch)
-
-
-@njit(cache=True, nogil=True)
-def competition_finish(part, on, off, mp, ss_on, ss_off, mode, c_min_floor, w_min):
-    total_on = 0.0
-    total_off = 0.0
-    for y in range(part.shape[0] - 1):
-        total_on += part[y, 0]
-        total_off += part[y, 1]
-    _compete(total_on, total_off, mp, ss_on, ss_off, mode, c_min_floor, w_min)
+    """The whole frame: the row pass over all rows, then the finish."""
+    h = on.shape[0]
+    part = np.empty((h + 1, 2), np.float64)
+    competition_rows(0, h, part, on, off, mp, ss_on, ss_off, mode, c_min_floor, w_min)
+    competition_finish(part, on, off, mp, ss_on, ss_off, mode, c_min_floor, w_min)
 
 
 class Competition(Layer):

@@ -9,30 +9,14 @@ from pydantic import field_validator
 from loomgraph import Layer, LayerParams, Port, param
 from loomgraph.layer import RowPass
 
-from ._stencil import MEAN9, correlate3x3, correlate3x3_rows, row_max
+from ._stencil import MEAN9, correlate3x3_rows, row_max
 
 FLOAT32_TINY = float(np.finfo(np.float32).tiny)
 
 
-@njit(cache=True, nogil=True)
-def denoise_kernel(e, d, weights, delta_c, t_c):
-    h, w = e.shape
-    a = np.empty((h, w), dtype=np.float32)
-    correlate3x3(e, weights, a)
-    peak = np.float32(-np.inf)
-    for y in range(h):
-        for x in range(w):
-            if a[y, x] > peak:
-                peak = a[y, x]
-    scale = np.float32(1.0) / (np.float32(delta_c) + peak)
-    for y in range(h):
-        for x in range(w):
-            v = a[y, x] * scale * e[y, x]
-            d[y, x] = v if v >= t_c else np.float32(0.0)
-
-
 # The row form: pass 1 leaves A in d and each row's max in part[y, 0]; the
-# finish takes max A over the rows; pass 2 turns A into D in place.
+# finish takes max A over the rows; pass 2 turns A into D in place.  The
+# whole-frame kernel runs the same passes over all rows.
 
 @njit(cache=True, nogil=True)
 def denoise_average_rows(y0, y1, part, e, d, weights, delta_c, t_c):
@@ -61,6 +45,16 @@ def denoise_pass_rows(y0, y1, part, e, d, weights, delta_c, t_c):
         for x in range(w):
             v = a[x] * scale * src[x]
             a[x] = v if v >= t_c else np.float32(0.0)
+
+
+@njit(cache=True, nogil=True)
+def denoise_kernel(e, d, weights, delta_c, t_c):
+    """The whole frame: the passes over all rows."""
+    h = e.shape[0]
+    part = np.empty((h + 1, 1), np.float64)
+    denoise_average_rows(0, h, part, e, d, weights, delta_c, t_c)
+    denoise_peak(part, e, d, weights, delta_c, t_c)
+    denoise_pass_rows(0, h, part, e, d, weights, delta_c, t_c)
 
 
 class Denoise(Layer):

@@ -12,18 +12,8 @@ from ._stencil import row_abs_sum
 
 
 @njit(cache=True, nogil=True)
-def ffi_kernel(p, ffi, inhibit, n_cell, threshold, enabled):
-    # Σ |P| in float64: each row summed (_stencil.row_abs_sum), the rows in order.
-    total = 0.0
-    scratch = np.empty(p.shape[1], np.float64)
-    for y in range(p.shape[0]):
-        total += row_abs_sum(p[y], scratch)
-    ffi[0] = total / n_cell
-    inhibit[0] = enabled and ffi[0] > threshold
-
-
-@njit(cache=True, nogil=True)
 def ffi_rows(y0, y1, part, p, ffi, inhibit, n_cell, threshold, enabled):
+    # Σ |P| in float64: each row summed (_stencil.row_abs_sum), the rows in order.
     scratch = np.empty(p.shape[1], np.float64)
     for y in range(y0, y1):
         part[y, 0] = row_abs_sum(p[y], scratch)
@@ -36,6 +26,15 @@ def ffi_finish(part, p, ffi, inhibit, n_cell, threshold, enabled):
         total += part[y, 0]
     ffi[0] = total / n_cell
     inhibit[0] = enabled and ffi[0] > threshold
+
+
+@njit(cache=True, nogil=True)
+def ffi_kernel(p, ffi, inhibit, n_cell, threshold, enabled):
+    """The whole frame: the row pass over all rows, then the finish."""
+    h = p.shape[0]
+    part = np.empty((h + 1, 1), np.float64)
+    ffi_rows(0, h, part, p, ffi, inhibit, n_cell, threshold, enabled)
+    ffi_finish(part, p, ffi, inhibit, n_cell, threshold, enabled)
 
 
 class FeedForwardInhibition(Layer):

@@ -12,15 +12,6 @@ from loomgraph.layer import RowPass
 
 
 @njit(cache=True, nogil=True)
-def log_compression_kernel(s, out, lam):
-    h, w = s.shape
-    for y in range(h):
-        for x in range(w):
-            v = s[y, x]
-            out[y, x] = lam * math.log10(np.float32(1.0) + v) if v > 0 else np.float32(0.0)
-
-
-@njit(cache=True, nogil=True)
 def log_compression_rows(y0, y1, part, s, out, lam):
     # S is mostly zero: clear the row and list the cells with S > 0 (both
     # vectorised), then take the kernel's logarithm at the listed cells only.
@@ -38,6 +29,13 @@ def log_compression_rows(y0, y1, part, s, out, lam):
         for j in range(k):
             x = cells[j]
             dst[x] = lam * math.log10(np.float32(1.0) + src[x])
+
+
+@njit(cache=True, nogil=True)
+def log_compression_kernel(s, out, lam):
+    """The whole frame: the row pass over all rows."""
+    h = s.shape[0]
+    log_compression_rows(0, h, np.empty((h + 1, 1), np.float64), s, out, lam)
 
 
 class LogCompression(Layer):

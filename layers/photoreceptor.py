@@ -10,22 +10,10 @@ from loomgraph.layer import RowPass
 
 
 @njit(cache=True, nogil=True)
-def photoreceptor_kernel(luminance, p, t, weights):
-    n = min(weights.shape[0], t)  # L'(t-k) exists only for t - k >= 1
-    h, w = p.shape
-    for y in range(h):
-        for x in range(w):
-            acc = np.float32(0.0)
-            for k in range(n):
-                acc += weights[k] * (luminance[k, y, x] - luminance[k + 1, y, x])
-            p[y, x] = acc
-
-
-@njit(cache=True, nogil=True)
 def photoreceptor_rows(y0, y1, part, luminance, p, t, weights):
-    # The same float32 sum as the kernel, 0 + term 0 + term 1 + …, with x
-    # innermost so that it vectorises; n = 1..3 are written out.
-    n = min(weights.shape[0], t)
+    # P = Σ_k p_k · (L(t−k) − L(t−k−1)) as the float32 sum 0 + term 0 + term 1 + …,
+    # with x innermost so that it vectorises; n = 1..3 are written out.
+    n = min(weights.shape[0], t)  # L'(t-k) exists only for t - k >= 1
     w = p.shape[1]
     zero = np.float32(0.0)
     for y in range(y0, y1):
@@ -56,6 +44,13 @@ def photoreceptor_rows(y0, y1, part, luminance, p, t, weights):
             before = luminance[k + 1, y]
             for x in range(w):
                 row[x] += wk * (now[x] - before[x])
+
+
+@njit(cache=True, nogil=True)
+def photoreceptor_kernel(luminance, p, t, weights):
+    """The whole frame: the row pass over all rows."""
+    h = p.shape[0]
+    photoreceptor_rows(0, h, np.empty((h + 1, 1), np.float64), luminance, p, t, weights)
 
 
 class Photoreceptor(Layer):

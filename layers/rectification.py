@@ -10,20 +10,6 @@ from loomgraph.layer import RowPass
 
 
 @njit(cache=True, nogil=True)
-def on_off_kernel(p, on, off):
-    h, w = p.shape
-    for y in range(h):
-        for x in range(w):
-            v = p[y, x]
-            if v > 0:
-                on[y, x] = v
-                off[y, x] = 0.0
-            else:
-                on[y, x] = 0.0
-                off[y, x] = -v
-
-
-@njit(cache=True, nogil=True)
 def on_off_rows(y0, y1, part, p, on, off):
     w = p.shape[1]
     for y in range(y0, y1):
@@ -32,6 +18,13 @@ def on_off_rows(y0, y1, part, p, on, off):
             v = src[x]
             a[x] = v if v > 0 else np.float32(0.0)
             b[x] = np.float32(0.0) if v > 0 else -v
+
+
+@njit(cache=True, nogil=True)
+def on_off_kernel(p, on, off):
+    """The whole frame: the row pass over all rows."""
+    h = p.shape[0]
+    on_off_rows(0, h, np.empty((h + 1, 1), np.float64), p, on, off)
 
 
 class OnOff(Layer):

@@ -10,17 +10,6 @@ from loomgraph.layer import RowPass
 
 
 @njit(cache=True, nogil=True)
-def summation_kernel(e, li, s, w_i, rectify):
-    h, w = e.shape
-    for y in range(h):
-        for x in range(w):
-            v = e[y, x] - w_i * li[y, x]
-            if rectify and v < 0:
-                v = np.float32(0.0)
-            s[y, x] = v
-
-
-@njit(cache=True, nogil=True)
 def summation_rows(y0, y1, part, e, li, s, w_i, rectify):
     w = e.shape[1]
     for y in range(y0, y1):
@@ -32,6 +21,13 @@ def summation_rows(y0, y1, part, e, li, s, w_i, rectify):
         else:
             for x in range(w):
                 out[x] = a[x] - w_i * b[x]
+
+
+@njit(cache=True, nogil=True)
+def summation_kernel(e, li, s, w_i, rectify):
+    """The whole frame: the row pass over all rows."""
+    h = e.shape[0]
+    summation_rows(0, h, np.empty((h + 1, 1), np.float64), e, li, s, w_i, rectify)
 
 
 class Summation(Layer):
