@@ -59,6 +59,7 @@ class FeedForwardInhibition(Layer):
     def constants(params, context):
         return (float(context.n_cell), float(params.threshold), bool(params.enabled))
 
+    switch = ("ffi", "enabled")       # the graph edit `ffi: on|off`
     kernel = ffi_kernel
     rows = (RowPass(ffi_rows, finish=ffi_finish),)
     row_partials = 1

@@ -1,8 +1,10 @@
 """The step-by-step executor: a Python loop over frames and nodes.
 
 It is the debugging path.  Each kernel is called from Python, so a breakpoint
-or a print between nodes works, and with ``jit=False`` the kernels' pure
-Python source (``kernel.py_func``) runs instead of the compiled code.  It moves
+or a print between nodes works, and with ``jit=False`` the layers' pure
+Python source runs instead of the compiled code: ``kernel.py_func``, or for a
+layer with a row form (whose kernel runs its row passes over all rows) the
+passes' ``py_func`` over all rows, so a breakpoint in a pass stops.  It moves
 exactly the data the compiled executor moves (see :mod:`loomgraph.plan`), so
 the two give the same numbers; a test checks this on every graph.
 """
@@ -23,8 +25,7 @@ def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True
     records = out if out is not None else {
         name: np.empty((n,) + buf.shape, dtype=buf.data.dtype)
         for name, (buf, _) in plan.records.items()}
-    kernels = [c.kernel if (jit or not hasattr(c.kernel, "py_func")) else c.kernel.py_func
-               for c in plan.calls]
+    kernels = [c.kernel if jit else python_kernel(c, plan.context.height) for c in plan.calls]
 
     def view(arg):
         return buffer_view(arg, heads)
@@ -48,3 +49,21 @@ def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True
         for name, (buf, delay) in plan.records.items():
             records[name][i] = buf.data[buf.slot(heads[buf.index], delay)]
     return records
+
+
+def python_kernel(call, height: int):
+    """The pure-Python form of a call's kernel: its row passes' ``py_func`` over rows
+    0..height (then each finish) for a layer with a row form, else ``kernel.py_func``
+    (the kernel itself when it is plain Python)."""
+    if not call.rows:
+        return getattr(call.kernel, "py_func", call.kernel)
+    passes = [(rp.kernel.py_func, rp.finish.py_func if rp.finish is not None else None)
+              for rp in call.rows]
+    part = call.part
+
+    def run_rows(*args):
+        for rows, finish in passes:
+            rows(0, height, part, *args)
+            if finish is not None:
+                finish(part, *args)
+    return run_rows

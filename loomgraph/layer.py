@@ -13,6 +13,8 @@ executors do the work.  It declares
   are never state: ask for them with an input ``window`` or a delay edge;
 * ``constants(params, context)`` — the derived numbers the kernel needs
   (weights computed from ``fps``, a 3×3 kernel matrix …);
+* ``switch`` (optional) — ``(NAME, PARAM)``: the graph edit ``NAME: on|off``
+  sets the boolean parameter ``PARAM`` of every node of this type;
 * ``kernel`` — a Numba ``@njit`` function.  It is called once per frame as::
 
       kernel(*inputs, *outputs, *state, [t,] *constants)
@@ -148,6 +150,9 @@ class Layer:
     kernel: ClassVar[Any] = None
     rows: ClassVar[tuple[RowPass, ...]] = ()   # optional row form (see RowPass)
     row_partials: ClassVar[int] = 0            # columns of the row form's `part` array
+    # optional on/off switch for graph edits: (NAME, PARAM) makes the edit `NAME: on|off`
+    # set the boolean parameter PARAM of every node of this layer type
+    switch: ClassVar[tuple[str, str] | None] = None
 
     @staticmethod
     def constants(params: LayerParams, context: Context) -> tuple:

@@ -87,6 +87,12 @@ def check_layer_class(layer: object) -> None:
         raise RegistryError(f"{who} declares no outputs")
     if layer.kernel is None or not callable(layer.kernel):
         raise RegistryError(f"{who} has no kernel")
+    if layer.switch is not None:
+        name, param = layer.switch if len(layer.switch) == 2 else ("", "")
+        field = layer.Params.model_fields.get(param)
+        if not str(name).isidentifier() or field is None or field.annotation is not bool:
+            raise RegistryError(f"{who}: switch must be (NAME, PARAM) with PARAM a bool parameter; "
+                                f"got {layer.switch!r}")
 
 
 def _load_entry_points(registry: Registry) -> None:
