@@ -86,7 +86,7 @@ def _cycle(frames: np.ndarray, n: int) -> np.ndarray:
 
 def clip_for(graph, size: tuple[int, int], n: int, spec: str | None) -> np.ndarray:
     """The benchmark input: (n, H, W) float32 for grey graphs, (n, H, W, 3) uint8 for colour."""
-    from loomgraph.cli import open_input
+    from loomgraph.inputs import open_input
     from loomgraph.media import preprocess
     kind = next(iter(graph.inputs.values())).kind
     if kind == "rgb" and spec is None:

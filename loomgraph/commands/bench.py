@@ -35,7 +35,7 @@ def run(args) -> int:
     from benchmarks import suite
 
     from .. import load
-    from ..cli import REPO_GRAPHS, graph_path, parse_sets, parse_size
+    from ..inputs import REPO_GRAPHS, graph_path, parse_sets, parse_size
     from ..errors import ParameterError
     names = args.graph or [g for g in DEFAULT_GRAPHS if (REPO_GRAPHS / f"{g}.yaml").exists()]
     size = parse_size(args.size)

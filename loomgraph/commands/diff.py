@@ -12,7 +12,7 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     from .. import load
-    from ..cli import graph_path
+    from ..inputs import graph_path
     from ..edits import apply_edits, canonical, diff_graphs, format_edits
     a, b = load(graph_path(args.a)), load(graph_path(args.b))
     edits = diff_graphs(a, b)

@@ -23,7 +23,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from ..cli import graph_path, parse_sets
+    from ..inputs import graph_path, parse_sets
     from ..enhance import enhance_path, methods
     from ..errors import ParameterError
     if args.method == "list":

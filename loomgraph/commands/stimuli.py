@@ -47,7 +47,7 @@ def summaries() -> dict[str, str]:
 
 
 def run(args) -> int:
-    from ..cli import parse_sets, parse_size
+    from ..inputs import parse_sets, parse_size
     from ..stimuli import describe, generate
 
     if args.name == "list":

@@ -44,7 +44,7 @@ SWEEPS = {"td": (1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 160),
 
 def responses(dim: np.ndarray, enhancer: str) -> dict[str, np.ndarray]:
     """The continuous responses of TD, OF and MD on one dim sequence behind ``enhancer``."""
-    from ..commands.combine import stem
+    from ..combinations import stem
     size = dim.shape[1:]
     td = graph(f"combos/{stem('td', enhancer)}")
     probes = ["cues.d"] + ([] if enhancer == "none" else ["grey.luminance"])
@@ -59,12 +59,12 @@ def responses(dim: np.ndarray, enhancer: str) -> dict[str, np.ndarray]:
 
 
 def default_threshold(cue: str) -> float:
-    from ..commands.combine import CUES
+    from ..combinations import CUES
     return CUES[cue][2]
 
 
 def run(options) -> Section:
-    from ..commands.combine import label
+    from ..combinations import label
     from ._dim_light import table5_2_sequences
     enhancers = THESIS_ENHANCERS if options.quick else THESIS_ENHANCERS + EXTRA_ENHANCERS
     if options.quick:

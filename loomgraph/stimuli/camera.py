@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .gamma import dim_light
+
 
 def camera(frames: np.ndarray, *, photons: float, read_noise: float = 1.0,
            white: float = 255.0, bits: int = 8, seed: int = 0) -> np.ndarray:
@@ -54,7 +56,6 @@ def darken_and_record(frames: np.ndarray, *, peak: float, gamma: float = 1.0,
                       seed: int = 0) -> np.ndarray:
     """The thesis' gamma darkening to ``peak`` (5.2.4), then, if ``photons`` is given, the
     camera with ``photons`` photo-electrons at that peak."""
-    from .dim import dim_light
     dark = dim_light(frames, peak, gamma)
     if photons is None:
         return dark

@@ -15,28 +15,10 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
+from .camera import darken_and_record
+from .gamma import dim_light, fade_light  # noqa: F401  (part of this module's interface)
 from .looming import LoomingParams, render_looming
 from .translating import TranslatingParams, render_translating
-
-
-def dim_light(frames: np.ndarray, peak: float, gamma: float = 1.0) -> np.ndarray:
-    """Map grey levels 0..255 to 0..peak through a gamma curve: peak * (L / 255) ** gamma."""
-    if not (0 < peak <= 255) or not (gamma > 0):
-        raise ValueError(f"need 0 < peak <= 255 and gamma > 0, got peak={peak!r}, "
-                         f"gamma={gamma!r}")
-    frames = np.clip(np.asarray(frames, dtype=np.float32), 0.0, 255.0)
-    out = np.float32(peak) * (frames / np.float32(255.0)) ** np.float32(gamma)
-    return np.ascontiguousarray(out, dtype=np.float32)
-
-
-def fade_light(frames: np.ndarray, start_peak: float = 255.0, end_peak: float = 12.0,
-               gamma: float = 1.0) -> np.ndarray:
-    """Dusk: darken frame t with the gamma curve to a peak that moves linearly from
-    ``start_peak`` (first frame) to ``end_peak`` (last frame) — a day clip fading into night."""
-    frames = np.asarray(frames, dtype=np.float32)
-    peaks = np.linspace(start_peak, end_peak, len(frames))
-    return np.ascontiguousarray(np.stack([dim_light(f, p, gamma) for f, p in zip(frames, peaks)]),
-                                dtype=np.float32)
 
 
 def _peak():
@@ -66,12 +48,9 @@ def _read_noise():
                     "electrons (used when photons is set)")
 
 
-def _record(frames, params, seed):
-    if params.photons is None:
-        return frames
-    from .camera import camera
-    return camera(frames, photons=params.photons, read_noise=params.read_noise,
-                  white=params.peak, seed=seed)
+def _darken(frames, params, seed):
+    return darken_and_record(frames, peak=params.peak, gamma=params.gamma, photons=params.photons,
+                             read_noise=params.read_noise, seed=seed)
 
 
 class DimLoomingParams(LoomingParams):
@@ -96,9 +75,9 @@ class DimTranslatingParams(TranslatingParams):
 
 def render_dim_looming(params: DimLoomingParams, *, size, fps, seed):
     frames = render_looming(params, size=size, fps=fps, seed=seed)
-    return _record(dim_light(frames, params.peak, params.gamma), params, seed)
+    return _darken(frames, params, seed)
 
 
 def render_dim_translating(params: DimTranslatingParams, *, size, fps, seed):
     frames = render_translating(params, size=size, fps=fps, seed=seed)
-    return _record(dim_light(frames, params.peak, params.gamma), params, seed)
+    return _darken(frames, params, seed)

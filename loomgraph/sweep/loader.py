@@ -113,7 +113,7 @@ def _validate(doc: Document, model: type[BaseModel], data: Any, prefix: Loc = ()
 
 
 def _resolve_graph(text: str, base_dir: Path) -> Path:
-    from ..cli import graph_path
+    from ..inputs import graph_path
     candidate = base_dir / text
     if candidate.exists():
         return candidate
