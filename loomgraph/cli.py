@@ -42,7 +42,7 @@ def cmd_run(args) -> int:
         out.mkdir(parents=True, exist_ok=True)
         log_path = out / "alarms.log"
         log_path.unlink(missing_ok=True)
-        alarms = live.AlarmLog(source, fps, log_path=log_path)
+        alarms = live.AlarmLog(source, fps, log_path=log_path, alarm=graph.roles.get("alarm"))
         _warm_up(graph, source, size, fps, args)
         print(f"{graph.name}: reading {source.name} as it comes (Ctrl-C to stop)", flush=True)
     result = graph.run(source, fps=fps, size=size, probes=args.probe, mode=args.mode,
@@ -62,7 +62,7 @@ def cmd_run(args) -> int:
         print(alarms.summary())
     for kind, path in files.items():
         print(f"  {kind}: {path}")
-    if getattr(result, "interrupted", False):
+    if result.interrupted:
         print(f"interrupted: stopped after {result.frames} frames; the results so far are "
               "written", file=sys.stderr)
         return 130

@@ -193,7 +193,7 @@ def _apply_remove(state: EditState, edit: RemoveEdit) -> None:
                 if isinstance(target, tuple) and target[1] == 0:
                     outputs[name] = target[0]
                 else:
-                    del outputs[name]
+                    _drop_output(state, name)
                 state.touch("outputs", name)
     probes = state.data.get("probes") or []
     state.data["probes"] = [p for p in probes if str(p).partition(".")[0] != edit.node]
@@ -265,10 +265,20 @@ def _apply_outputs(state: EditState, edit: OutputsEdit) -> None:
         if ref is None:
             if name not in outputs:
                 state.fail(f"the graph has no output {name!r}{did_you_mean(name, outputs)}", name)
-            del outputs[name]
+            _drop_output(state, name)
         else:
             outputs[name] = ref
         state.touch("outputs", name)
+
+
+def _drop_output(state: EditState, name: str) -> None:
+    """Drop a graph output, and any role the graph file gives it (``roles:``)."""
+    del state.data["outputs"][name]
+    roles = state.data.get("roles")
+    if isinstance(roles, dict):
+        for role in [r for r, out in roles.items() if out == name]:
+            del roles[role]
+            state.touch("roles", role)
 
 
 def _apply_switch(state: EditState, edit: SwitchEdit) -> None:

@@ -42,6 +42,7 @@ class Graph:
     graph_params: dict[str, Any]
     registry: Registry
     order: list[str] = field(default_factory=list)
+    roles: dict[str, str] = field(default_factory=dict)   # role -> output name (schema.ROLES)
 
     @property
     def file(self) -> str:
@@ -148,6 +149,7 @@ def load_document(doc: Document, registry: Registry) -> Graph:
                   document=doc, spec=spec, graph_params=graph_params, registry=registry)
     _resolve_edges(graph)
     _resolve_outputs(graph)
+    _resolve_roles(graph)
     check_shapes(graph)
     graph.order = execution_order(graph)
     for probe in graph.probes:
@@ -236,6 +238,25 @@ def _check_kinds(graph: Graph, edge: Edge) -> None:
 def _resolve_outputs(graph: Graph) -> None:
     for out_name, text in graph.spec.outputs.items():
         graph.outputs[out_name] = _parse_ref(graph, text, ("outputs", out_name))
+
+
+def _resolve_roles(graph: Graph) -> None:
+    declared = graph.spec.roles
+    if declared is None:
+        graph.roles = {role: out for role, out in schema.DEFAULT_ROLES.items()
+                       if out in graph.outputs}
+        return
+    for role, out in declared.items():
+        loc = ("roles", role)
+        if out not in graph.outputs:
+            raise graph.document.error(f"role {role!r}: the graph has no output {out!r}"
+                                       f"{did_you_mean(out, graph.outputs)}; name one under "
+                                       "`outputs:`", loc)
+        if role == "alarm" and graph.port(graph.outputs[out]).kind != "flag":
+            raise graph.document.error(f"role 'alarm': output {out!r} is "
+                                       f"{graph.port(graph.outputs[out]).describe()}; the alarm "
+                                       "must be a flag output", loc, PortError)
+    graph.roles = dict(declared)
 
 
 def _apply_overrides(graph: Graph, overrides: Mapping[str, Any] | None) -> Graph:

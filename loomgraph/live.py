@@ -146,13 +146,14 @@ class AlarmLog:
     fps: float
     log_path: Path | None = None
     stream: object = None
+    alarm: str | None = "alarm"     # the output with the graph's alarm role (Graph.roles)
     latencies: list[float] = field(default_factory=list)
     onsets: list[int] = field(default_factory=list)
     _last: bool = False
 
     def __call__(self, records: dict[str, np.ndarray], t0: int) -> None:
         done = time.perf_counter()
-        alarm = records.get("out:alarm")
+        alarm = records.get(f"out:{self.alarm}") if self.alarm else None
         for i in range(len(next(iter(records.values()))) if records else 0):
             frame = t0 + i
             arrived = self.source.arrivals.pop(frame, None)

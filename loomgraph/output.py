@@ -44,7 +44,7 @@ RESULT_JSON = "result.json"
 FRAMES_CSV = "frames.csv"
 OUTPUTS_NPZ = "outputs.npz"
 PROBES_NPZ = "probes.npz"
-PLOT_PNG = "nmp.png"
+PLOT_PNG = "nmp.png"   # the plot's file name (a contract of `loomgraph run`), not an output name
 
 
 # --------------------------------------------------------------------------- atomic writes
@@ -177,10 +177,11 @@ def write_result(result: Result, out_dir: str | os.PathLike, *, plot: bool = Tru
         "frames": int(result.frames),
         "fps": result.fps,
         "alarm_frame": result.alarm_frame,
+        "roles": result.roles,
         "source": result.source,
         "params": result.params,
         "thresholds": result.thresholds,
-        "elapsed_s": getattr(result, "elapsed_s", None),
+        "elapsed_s": result.elapsed_s,
         "outputs": {name: values for name, values in scalars.items()},
         "frame_outputs": sorted(result.frame_outputs()),
         "probes": sorted(result.probes),

@@ -20,8 +20,8 @@ _EVENT_OUTPUTS = ("spike", "alarm")
 def plot_result(result: Result) -> bytes:
     """Draw the scalar outputs of ``result`` and return the figure as PNG bytes.
 
-    The main panel shows the ``nmp`` output (or, if there is none, the first
-    scalar output) as a line over frame number, a dashed horizontal line at
+    The main panel shows the output with the ``response`` role (or, if there is
+    none, the first scalar output) as a line over frame number, a dashed horizontal line at
     ``result.thresholds`` for that output labelled "spiking threshold" when
     one is given, the frames where ``spike`` is true as tick marks along the
     top, and a vertical line at ``result.alarm_frame`` labelled "alarm" when it
@@ -34,7 +34,7 @@ def plot_result(result: Result) -> bytes:
     from matplotlib.transforms import blended_transform_factory
 
     scalars = result.scalar_outputs()
-    primary = "nmp" if "nmp" in scalars else next(
+    primary = result.roles.get("response") if result.roles.get("response") in scalars else next(
         (k for k in scalars if k not in _EVENT_OUTPUTS), next(iter(scalars), None))
     others = [k for k in scalars if k != primary and k not in _EVENT_OUTPUTS]
 

@@ -14,7 +14,11 @@ class Result:
     ``outputs`` maps each named graph output to an array with one entry per frame
     (shape ``(T,)`` for scalar and flag outputs, ``(T, H, W)`` for frame outputs).
     ``probes`` maps ``"node.port"`` to the probed values, shaped the same way.
-    ``alarm_frame`` is the first frame whose ``alarm`` output is true, or None.
+    ``alarm_frame`` is the first frame where the output with the ``alarm`` role
+    is true (by default the output named ``alarm``; see :data:`loomgraph.schema.ROLES`),
+    or None.  ``roles`` maps each role the graph declares to its output name.
+    ``interrupted``: the run stopped early at a Ctrl-C (``stop_on_interrupt``);
+    ``parallel``: the compiled loop used several cores.
     """
 
     graph: str
@@ -27,6 +31,9 @@ class Result:
     params: dict[str, object] = field(default_factory=dict)
     thresholds: dict[str, float] = field(default_factory=dict)
     elapsed_s: float | None = None
+    roles: dict[str, str] = field(default_factory=dict)
+    interrupted: bool = False
+    parallel: bool = False
 
     def scalar_outputs(self) -> dict[str, np.ndarray]:
         """The outputs with one number per frame (scalar and flag ports)."""

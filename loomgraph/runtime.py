@@ -261,15 +261,15 @@ def _run(graph, plan, executor, stream, records, probes, fps, source, total, exa
     outputs = {k: collect(f"out:{k}") for k in graph.outputs}
     probe_values = {k: collect(f"probe:{k}") for k in probes}
     alarm_frame = None
-    if "alarm" in outputs:
-        hits = np.flatnonzero(outputs["alarm"])
+    alarm = graph.roles.get("alarm")
+    if alarm is not None:
+        hits = np.flatnonzero(outputs[alarm])
         alarm_frame = int(hits[0]) if hits.size else None
-    result = Result(graph=graph.name, fps=float(fps), frames=t0, outputs=outputs,
-                    probes=probe_values, alarm_frame=alarm_frame, source=source,
-                    params=_node_params(graph), thresholds=_thresholds(graph), elapsed_s=elapsed)
-    result.interrupted = interrupted
-    result.parallel = bool(getattr(executor, "parallel", False))
-    return result
+    return Result(graph=graph.name, fps=float(fps), frames=t0, outputs=outputs,
+                  probes=probe_values, alarm_frame=alarm_frame, source=source,
+                  params=_node_params(graph), thresholds=_thresholds(graph), elapsed_s=elapsed,
+                  roles=dict(graph.roles), interrupted=interrupted,
+                  parallel=bool(getattr(executor, "parallel", False)))
 
 
 class _Interrupt:

@@ -23,6 +23,13 @@
           x: {from: denoise_on.d, delay: 1}
     outputs:
       nmp: nmp.nmp               # output name: "node.port"
+    roles:                       # optional: which output plays which role (see ROLES)
+      alarm: alarm
+      response: nmp
+
+Without ``roles:`` each role goes to the output of the same name as in
+:data:`DEFAULT_ROLES` when the graph has one, so the thesis' graphs need no
+``roles:`` key; ``roles: {}`` gives no output a role.
 """
 
 from __future__ import annotations
@@ -37,6 +44,14 @@ if TYPE_CHECKING:
     from .yamlfile import Document, Loc
 
 FORMAT_VERSION = 1
+
+#: What an output can be to the generic tools (``roles:`` in a graph file).
+ROLES = {
+    "alarm": "a flag output: Result.alarm_frame is the first frame where it is true",
+    "response": "the model's main scalar output (an NMP): the main line of the run's plot",
+}
+#: The roles of a graph without a ``roles:`` key: role → output name, where the graph has it.
+DEFAULT_ROLES = {"alarm": "alarm", "response": "nmp"}
 
 
 class Strict(BaseModel):
@@ -74,6 +89,7 @@ class GraphSpec(Strict):
     inputs: dict[str, Literal["frame", "rgb", "scalar", "flag"]] = Field(min_length=1)
     nodes: dict[str, NodeSpec] = Field(min_length=1)
     outputs: dict[str, str] = Field(default_factory=dict)
+    roles: dict[Literal["alarm", "response"], str] | None = None
     probes: list[str] = Field(default_factory=list)
 
     @field_validator("size")

@@ -191,9 +191,10 @@ def _check_metrics(doc: Document, spec: schema.SweepSpec, models: dict[str, Grap
         loc = ("metrics", i)
         if metric in ("d_r", "f_a", "accuracy", "balanced_accuracy", "alarm_frame"):
             for name, graph in models.items():
-                if "alarm" not in graph.outputs:
-                    raise doc.error(f"{metric} needs an `alarm` output, and model {name!r} has "
-                                    "none; drop the metric or add the output", loc)
+                if "alarm" not in graph.roles:
+                    raise doc.error(f"{metric} needs an `alarm` output (an output with the alarm "
+                                    f"role), and model {name!r} has none; drop the metric or add "
+                                    "the output", loc)
         if metric in ("loe", "f_measure"):
             missing = missing_modules(metric)
             if missing:

@@ -51,7 +51,7 @@ def run_metrics(result, task: dict[str, Any], frames_in=None) -> dict[str, Any]:
                            "alarm_frame": result.alarm_frame}
     out["verdict"] = verdict(result.alarm_frame, result.frames, task["collision"], task["scoring"])
     out["hit"] = None if out["verdict"] is None else out["verdict"] in ("TP", "FP")
-    nmp = result.outputs.get("nmp")
+    nmp = result.outputs.get(result.roles.get("response"))   # the model's response (NMP)
     if nmp is not None and nmp.ndim == 1 and len(nmp):
         out["nmp_max"] = float(np.max(nmp))
         out["nmp_peak_frame"] = int(np.argmax(nmp))
