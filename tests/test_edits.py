@@ -117,3 +117,43 @@ def test_format_round_trips(tpm):
     again = loomgraph.yamlfile.parse_yaml(text).data
     assert canonical(apply_edits(tpm, again)) == canonical(apply_edits(tpm, edits))
     assert yaml.safe_load(text)  # plain YAML too
+
+
+def _no_kernel(x, y, open_):
+    pass
+
+
+def test_a_switch_edit_is_declared_by_its_layer_not_by_the_edit_code(tpm):
+    from loomgraph.edits import SwitchEdit, switches
+    from loomgraph.errors import RegistryError
+    from loomgraph.layer import Layer, LayerParams
+    from loomgraph.ports import Port
+    from loomgraph.registry import check_layer_class
+
+    assert [layer.name for layer in switches(tpm.registry)["ffi"]] == ["feed_forward_inhibition"]
+    off = apply_edits(tpm, [{"ffi": "off"}])
+    assert off.nodes["ffi"].params.enabled is False
+    assert parse_edits([{"ffi": "on"}]) == [SwitchEdit(switch="ffi", enabled=True)]
+
+    class Gate(Layer):
+        name = "gate_switch_test"
+        inputs = {"x": Port("frame")}
+        outputs = {"y": Port("frame")}
+        switch = ("gate", "open")
+
+        class Params(LayerParams):
+            open: bool = True
+        kernel = staticmethod(_no_kernel)
+
+    registry = tpm.registry.copy()
+    registry.register(Gate, "test")
+    assert "gate" in switches(registry)
+    with pytest.raises(EditError, match="no gate_switch_test node to switch with `gate:`"):
+        apply_edits(loomgraph.loads((GRAPHS / "tpm.yaml").read_text(), registry=registry),
+                    [{"gate": "off"}])
+
+    class BadSwitch(Gate):
+        name = "bad_switch_test"
+        switch = ("gate", "missing")
+    with pytest.raises(RegistryError, match="switch must be"):
+        check_layer_class(BadSwitch)
