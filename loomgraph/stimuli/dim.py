@@ -12,7 +12,6 @@ peak, Gaussian read noise, 8-bit quantisation), drawn from the stimulus seed.
 
 from __future__ import annotations
 
-import numpy as np
 from pydantic import Field
 
 from .camera import darken_and_record
