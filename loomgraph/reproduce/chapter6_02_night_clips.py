@@ -32,7 +32,8 @@ def run(options) -> Section:
             result = graph(stem).run(source)
             rows.append({"clip": clip.name, "collision": clip.collision, "frames": result.frames,
                          "model": label, "alarm frame": frame_text(result.alarm_frame),
-                         "verdict": score(result.alarm_frame, result.frames, clip.collision),
+                         "verdict": score(result.alarm_frame, result.frames, clip.collision,
+                                          contact_frame=clip.contact_frame),
                          "max NMP": float(result.outputs["nmp"].max())})
             curves[(clip.name, label)] = result.outputs["nmp"]
     fig = figure(6 * len(clips), 3.4)

@@ -13,7 +13,8 @@ against the stimulus' pydantic model; any problem raises
 
 Stimuli: looming, receding (3.2.2, 3.2.5, 7.2), translating, diverging (3.2.2, 3.2.5),
 grating (3.2.4), noisy_looming (3.2.3, eq. 3.31), panning (3.2.4), dim_looming and
-dim_translating (5.2.4).  ``describe(name)`` lists a stimulus' parameters.
+dim_translating (5.2.4); drive (not from the thesis: forward
+ego-motion along a textured road with an approaching, passing, crossing or receding object).  ``describe(name)`` lists a stimulus' parameters.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from loomgraph.errors import InputError, did_you_mean
 from ._params import StimulusParams, StimulusProblem, describe_model, validate_params
 from ._render import Disk, loom_profile
 from ._textures import TEXTURES
+from .drive import DriveParams, render_drive
 from .dim import (DimLoomingParams, DimTranslatingParams, dim_light, render_dim_looming,
                   render_dim_translating)
 from .gratings import GratingParams, render_grating
@@ -53,6 +55,7 @@ _REGISTRY: dict[str, tuple[type[StimulusParams], Renderer]] = {
     "panning": (PanningParams, render_panning),
     "dim_looming": (DimLoomingParams, render_dim_looming),
     "dim_translating": (DimTranslatingParams, render_dim_translating),
+    "drive": (DriveParams, render_drive),
 }
 
 #: stimulus name -> its pydantic parameter model

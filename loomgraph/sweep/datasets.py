@@ -6,8 +6,10 @@ A dataset expands into *items*, one sequence each, with its ground truth
 * ``any_alarm`` — a collision sequence is detected when the model alarms at
   all; any alarm on another sequence is a false alarm (the thesis' synthetic
   stimuli);
-* ``second_half`` — the crash-clip rule of :mod:`loomgraph.crash`: the first
-  alarm must fall in the second half of a collision clip.
+* ``timely`` — the crash clips' default rule (:mod:`loomgraph.crash`): the first
+  alarm must fall in ``[contact − 60, contact + 5]`` frames of a collision clip;
+* ``second_half`` — the older crash-clip rule: the first alarm must fall in the
+  second half of a collision clip.
 
 Stimulus parameters given as a list are axes: the dataset holds one sequence
 per combination (and per seed).  Items are plain data so that a Dask worker
@@ -121,9 +123,15 @@ def _crash_items(name: str, spec: CrashDataset, base_dir: Path) -> list[Item]:
         chosen = [c for c in chosen if c.light == spec.crash.light]
     if not chosen:
         raise DatasetProblem("the selection holds no clips", ("crash",))
+    if spec.scoring == "timely":
+        unlabelled = [c.name for c in chosen if c.collision and c.contact_frame is None]
+        if unlabelled:
+            raise DatasetProblem(f"the timely rule needs a contact_frame for {unlabelled[0]} "
+                                 "in labels.csv (or use scoring: second_half)", ("scoring",))
     return [Item(dataset=name, label=c.name, params={"clip": c.name, "light": c.light},
                  source={"path": str(c.path), "fps": None}, collision=c.collision,
-                 scoring=spec.scoring, info={"notes": c.notes})
+                 scoring=spec.scoring, info={"notes": c.notes,
+                                             "contact_frame": c.contact_frame})
             for c in chosen]
 
 
@@ -187,13 +195,14 @@ def decoded(path: str, size: tuple[int, int] | None, colour: str):
     return frames, source.fps
 
 
-def verdict(alarm_frame: int | None, frames: int, collision: bool | None, scoring: str) -> str | None:
-    """TP / FN / premature / FP / TN, or None for an unlabelled sequence."""
+def verdict(alarm_frame: int | None, frames: int, collision: bool | None, scoring: str,
+            contact_frame: int | None = None) -> str | None:
+    """TP / FN / premature / late / FP / TN, or None for an unlabelled sequence."""
     if collision is None:
         return None
-    if scoring == "second_half":
+    if scoring in ("timely", "second_half"):
         from ..crash import score
-        return score(alarm_frame, frames, collision)
+        return score(alarm_frame, frames, collision, contact_frame=contact_frame, rule=scoring)
     if collision:
         return "TP" if alarm_frame is not None else "FN"
     return "FP" if alarm_frame is not None else "TN"

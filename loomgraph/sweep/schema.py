@@ -149,7 +149,7 @@ class CrashSelection(Strict):
 
 class CrashDataset(Strict):
     crash: CrashSelection
-    scoring: Literal["any_alarm", "second_half"] = "second_half"
+    scoring: Literal["timely", "second_half", "any_alarm"] = "timely"
 
     @field_validator("crash", mode="before")
     @classmethod

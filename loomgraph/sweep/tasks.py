@@ -50,6 +50,8 @@ def make_payload(*, model: str, point, dataset: str, item, graph, run: dict[str,
         "probe_frame": record["probe_frame"], "metrics": metrics,
         "metric_options": metric_options,
     }
+    if item.info.get("contact_frame") is not None:
+        payload["contact_frame"] = item.info["contact_frame"]
     payload["id"] = task_id(payload)
     return payload
 
@@ -58,7 +60,8 @@ def describe(payload: dict[str, Any]) -> dict[str, Any]:
     """The labels of a task (what the plan, the tables and the report show)."""
     return {"id": payload["id"], **{k: payload[k] for k in LABELS},
             "overrides": payload["overrides"], "item_params": payload["item_params"],
-            "collision": payload["collision"], "scoring": payload["scoring"]}
+            "collision": payload["collision"], "scoring": payload["scoring"],
+            "contact_frame": payload.get("contact_frame")}
 
 
 # --------------------------------------------------------------------------- on the worker
