@@ -3,6 +3,7 @@
     loomgraph stimuli list
     loomgraph stimuli NAME                      # its parameters, defaults and units
     loomgraph stimuli NAME --out FILE.npy [--set k=v]... [--size HxW] [--fps F] [--seed S]
+    loomgraph stimuli drive-set --out DIR [--size HxW] [--fps F] [--seed S]
 
 The file holds a (T, H, W) float32 array of grey levels 0..255 (``.npy``, or ``.npz``
 with the array named ``frames``), ready for ``loomgraph run GRAPH FILE --fps F``.
@@ -25,7 +26,8 @@ def register(subparsers) -> None:
         "stimuli", help="list the built-in stimuli, describe one, or render one to .npy",
         description="Render one of the thesis' synthetic stimuli to an array file, or list "
                     "them ('loomgraph stimuli list').")
-    p.add_argument("name", help="a stimulus name, or 'list'")
+    p.add_argument("name", help="a stimulus name, 'list', or 'drive-set' (a folder of "
+                                "synthetic driving clips with labels.csv)")
     p.add_argument("--out", help="write the frames to this .npy or .npz file")
     p.add_argument("--set", action="append", default=[], metavar="PARAM=VALUE",
                    help="override a stimulus parameter (repeatable)")
@@ -33,6 +35,23 @@ def register(subparsers) -> None:
     p.add_argument("--fps", type=float, default=30.0, help="frame rate (default 30)")
     p.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
     p.set_defaults(func=run)
+
+
+def _drive_set(args) -> int:
+    """Synthetic driving clips in the crash folder's layout (labels.csv + one .npy each)."""
+    from ..cli import parse_size
+    from ..stimuli.drive_set import write_drive_set
+    if not args.out:
+        raise ParameterError("loomgraph stimuli drive-set needs --out DIR (a folder)")
+    if args.set:
+        raise ParameterError("drive-set takes no --set: its scenarios are fixed "
+                             "(loomgraph.stimuli.drive_set.SCENARIOS)")
+    rows = write_drive_set(args.out, seed=args.seed, size=parse_size(args.size) or (96, 128),
+                           fps=args.fps)
+    hits = sum(r["collision"] for r in rows)
+    print(f"{args.out}: {len(rows)} synthetic driving clips ({hits} collisions) and labels.csv "
+          f"(score them with: loomgraph evaluate collision --clips {args.out})")
+    return 0
 
 
 def summaries() -> dict[str, str]:
@@ -50,6 +69,8 @@ def run(args) -> int:
     from ..cli import parse_sets, parse_size
     from ..stimuli import describe, generate
 
+    if args.name == "drive-set":
+        return _drive_set(args)
     if args.name == "list":
         if args.out or args.set:
             raise ParameterError("'loomgraph stimuli list' takes no --out or --set; "

@@ -1,0 +1,78 @@
+# The recommended collision detector for real camera video — NOT the thesis' model.
+# Built for issue 16: the thesis' LGMD1 models are no better than chance on real dashcam
+# clips (README, "Detecting collisions in real video").  This graph keeps the LGMD's
+# readout (a pooled excitation on a leaky membrane, B3 NMP, B5 spiking, B6 alarm) but
+# replaces the photoreceptor's frame difference, which ego-motion floods, by a looming cue
+# measured on ego-motion-compensated optical flow:
+#   ego_motion  dense DIS flow; a robust similarity fit (the camera's own image motion)
+#               is subtracted; repeated frames are detected and held
+#   cue         expansion not explained by passing motion: d − |U| / (bearing · σ)
+#   adaptation  each pixel's steady cue (road and roadside parallax) adapts away
+#   membrane    Σ [cue − floor]+ on a leaky membrane, and the time to contact
+#   nmp → spiking → alarm   thesis B3, B5, B6
+# The parameters marked "tuned" were chosen by leave-one-clip-out cross-validation with
+# examples/sweeps/collision_cv.yaml (README, "Detecting collisions in real video").
+loomgraph: 1
+name: collision
+description: Looming cue on ego-motion-compensated flow with an LGMD readout; the recommended detector for real video (not the thesis)
+fps: 30
+size: [96, 128]
+
+inputs:
+  luminance: frame
+
+nodes:
+  ego_motion:
+    layer: ego_motion
+    params: {preset: ultrafast, texture_gain: 40, inlier_px: 1.0, iterations: 4}
+    inputs:
+      luminance: luminance
+
+  cue:
+    layer: looming_cue
+    params: {sigma: 8, sigma_coarse: 16, bearing: 2.0}
+    inputs:
+      u: ego_motion.u
+      v: ego_motion.v
+      weight: ego_motion.weight
+
+  adaptation:
+    layer: adaptation
+    params: {time_constant: 0.67}
+    inputs:
+      x: cue.cue
+      repeat: ego_motion.repeat
+
+  membrane:
+    layer: looming_membrane
+    params: {floor: 0.6, membrane_tau: 0.1}
+    inputs:
+      cue: adaptation.y
+      expansion: cue.expansion
+      repeat: ego_motion.repeat
+
+  nmp:                      # B3, eq. 3.23: NMP = 1 − exp(−MP / (β · n_cell))
+    layer: nmp
+    params: {activation: exponential, beta: 0.0084}
+    inputs:
+      mp: membrane.mp
+
+  spiking:                  # B5, eq. 3.24
+    layer: spiking
+    params: {threshold: 0.7}
+    inputs:
+      nmp: nmp.nmp
+
+  alarm:                    # B6, eq. 3.25
+    layer: alarm
+    params: {n_sp: 1, n_ts: 1}
+    inputs:
+      spike: spiking.spike
+
+outputs:
+  nmp: nmp.nmp
+  spike: spiking.spike
+  alarm: alarm.alarm
+  ttc: membrane.ttc
+  mp: membrane.mp
+  scale: ego_motion.scale

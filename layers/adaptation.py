@@ -1,0 +1,61 @@
+"""Per-pixel adaptation: a response minus its own running baseline (not from the thesis)."""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from loomgraph import Layer, LayerParams, Port, param
+
+
+@njit(cache=True, nogil=True)
+def adaptation_kernel(x, repeat, y, baseline, started, rate):
+    h, w = x.shape
+    if started[0] == 0.0:
+        if repeat[0]:
+            y[...] = 0.0
+            return
+        baseline[...] = x          # warm start: the first frame is the baseline
+        started[0] = 1.0
+    for i in range(h):
+        for j in range(w):
+            b = baseline[i, j]
+            y[i, j] = x[i, j] - (b if b > 0.0 else 0.0)
+            if not repeat[0]:
+                baseline[i, j] = b + rate * (x[i, j] - b)
+
+
+class Adaptation(Layer):
+    """Adaptation (not from the thesis; issue 16): ``y = x − [B]+``, per pixel.
+
+    ``B(t) = B(t−1) + λ · (x(t) − B(t−1))`` is a running mean of the pixel's own response,
+    updated on new frames only (not on a ``repeat``), with ``λ = 1 − exp(−Δt / time_constant)``; it
+    starts from the first frame (warm start), so a scene that is already moving when the
+    clip begins does not look new.  A response that stays — the steady parallax of the road
+    and the roadside while driving straight — adapts away; one that appears and grows — an
+    object coming at the camera — stands out for about a time constant.  Only a positive
+    baseline is subtracted, so a pixel that usually sees nothing is not made more sensitive.
+    """
+
+    name = "adaptation"
+    inputs = {"x": Port("frame", "the response to adapt"),
+              "repeat": Port("flag", "true on a repeated frame (no update)", optional=True)}
+    outputs = {"y": Port("frame", "x minus its positive running baseline")}
+    state = ("baseline", "started")
+
+    class Params(LayerParams):
+        time_constant: float = param(0.67, gt=0, le=3600, unit="s", choice=True,
+                                     doc="time constant of the baseline [choice: 0.67 s]")
+
+    @classmethod
+    def initial_state(cls, params, context):
+        import numpy as np
+        return {"baseline": np.zeros((context.height, context.width), np.float32),
+                "started": np.zeros(1)}
+
+    @staticmethod
+    def constants(params, context):
+        return (1.0 - math.exp(-1.0 / (params.time_constant * context.fps)),)
+
+    kernel = adaptation_kernel

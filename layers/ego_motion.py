@@ -1,0 +1,237 @@
+"""Ego-motion: the camera's own image motion, and the motion left over (not from the thesis)."""
+
+from __future__ import annotations
+
+import threading
+from typing import Literal
+
+import cv2
+import numpy as np
+from numba import njit
+
+from loomgraph import Layer, LayerParams, Port, param
+
+_PRESETS = {"ultrafast": cv2.DISOPTICAL_FLOW_PRESET_ULTRAFAST,
+            "fast": cv2.DISOPTICAL_FLOW_PRESET_FAST,
+            "medium": cv2.DISOPTICAL_FLOW_PRESET_MEDIUM}
+_FIT_STEP = 2          # the similarity fit samples every 2nd row and column
+_MIN_SIDE = 16          # DIS needs a few pyramid levels; smaller frames get zero flow
+_DIS: dict[str, object] = {}
+_DIS_LOCK = threading.Lock()
+
+
+def _flow(preset: str, previous: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """DIS optical flow from ``previous`` to ``current`` (uint8).  One DIS object per preset
+    is kept for the process (creating one costs ~1 ms, a frame's flow ~0.1 ms); the lock
+    keeps two executor threads from sharing it at once."""
+    with _DIS_LOCK:
+        dis = _DIS.get(preset)
+        if dis is None:
+            dis = _DIS[preset] = cv2.DISOpticalFlow_create(_PRESETS[preset])
+        return dis.calc(previous, current, None)
+
+
+@njit(cache=True, nogil=True)
+def fit_similarity(fu, fv, weight, iterations, inlier_px, step, out):
+    """Robust least-squares fit of a similarity motion field to a dense flow.
+
+    Model, with (x, y) measured from the frame centre:
+    ``u = a·x − b·y + c``, ``v = b·x + a·y + d`` — ``a`` is the expansion (scale − 1),
+    ``b`` the rotation, ``(c, d)`` the shift, all per frame.  Iteratively reweighted with
+    Tukey's biweight on the residual length (``inlier_px``): independently moving objects
+    and parallax get weight 0, so the fit follows the bulk of the textured scene.  Writes
+    ``(a, b, c, d)`` into ``out``.  Written by hand: OpenCV's estimateAffinePartial2D
+    wants sparse point pairs (0.7 ms per frame with LK tracking, 8× the dense flow).
+    """
+    h, w = fu.shape
+    cx, cy = 0.5 * (w - 1), 0.5 * (h - 1)
+    a = b = c = d = 0.0
+    for it in range(iterations + 1):
+        s0 = sx = sy = sxx = su = sv = sxu = syv = syu = sxv = 0.0
+        for i in range(0, h, step):
+            y = i - cy
+            for j in range(0, w, step):
+                wt = weight[i, j]
+                if wt <= 0.0:
+                    continue
+                x = j - cx
+                u = fu[i, j]
+                v = fv[i, j]
+                if it > 0:
+                    ru = u - (a * x - b * y + c)
+                    rv = v - (b * x + a * y + d)
+                    r2 = (ru * ru + rv * rv) / (inlier_px * inlier_px)
+                    if r2 >= 1.0:
+                        continue
+                    k = 1.0 - r2
+                    wt *= k * k
+                s0 += wt
+                sx += wt * x
+                sy += wt * y
+                sxx += wt * (x * x + y * y)
+                su += wt * u
+                sv += wt * v
+                sxu += wt * x * u
+                syv += wt * y * v
+                syu += wt * y * u
+                sxv += wt * x * v
+        if s0 <= 1e-9:
+            break
+        # normal equations of the 4-parameter model (unknowns a, b, c, d)
+        m = np.array([[sxx, 0.0, sx, sy],
+                      [0.0, sxx, -sy, sx],
+                      [sx, -sy, s0, 0.0],
+                      [sy, sx, 0.0, s0]])
+        rhs = np.array([sxu + syv, sxv - syu, su, sv])
+        det = np.linalg.det(m)
+        if abs(det) < 1e-12:
+            break
+        p = np.linalg.solve(m, rhs)
+        a, b, c, d = p[0], p[1], p[2], p[3]
+    out[0] = a
+    out[1] = b
+    out[2] = c
+    out[3] = d
+
+
+@njit(cache=True, nogil=True)
+def residual_flow(fu, fv, p, compensate, ru, rv):
+    """The flow minus the fitted similarity field (or the flow itself)."""
+    h, w = fu.shape
+    cx, cy = 0.5 * (w - 1), 0.5 * (h - 1)
+    for i in range(h):
+        y = i - cy
+        for j in range(w):
+            if compensate:
+                x = j - cx
+                ru[i, j] = fu[i, j] - (p[0] * x - p[1] * y + p[2])
+                rv[i, j] = fv[i, j] - (p[1] * x + p[0] * y + p[3])
+            else:
+                ru[i, j] = fu[i, j]
+                rv[i, j] = fv[i, j]
+
+
+def _texture_weight(frame: np.ndarray, gain: float) -> np.ndarray:
+    """Confidence of the flow at each pixel: gradient magnitude / gain, capped at 1."""
+    gx = cv2.Sobel(frame, cv2.CV_32F, 1, 0, ksize=3)
+    gy = cv2.Sobel(frame, cv2.CV_32F, 0, 1, ksize=3)
+    return np.minimum(cv2.magnitude(gx, gy) * np.float32(1.0 / gain), np.float32(1.0))
+
+
+def ego_motion_kernel(luminance, u, v, weight, warped, scale, rotation, shift_x, shift_y, repeat,
+                      last, last_u, last_v, last_w, memory,
+                      preset, gain, iterations, inlier_px, repeat_ratio, compensate):
+    current = np.clip(luminance, 0.0, 255.0).astype(np.float32)
+    if memory[0] == 0.0:                                   # the first frame: nothing moved
+        last[...] = current
+        memory[0], memory[1], memory[2] = 1.0, -1.0, 1.0
+        for out in (u, v, last_u, last_v):
+            out[...] = 0.0
+        weight[...] = _texture_weight(current, gain)
+        last_w[...] = weight
+        warped[...] = current
+        scale[0] = rotation[0] = shift_x[0] = shift_y[0] = 0.0
+        repeat[0] = False
+        return
+    change = cv2.norm(current, last, cv2.NORM_L1) / current.size
+    typical = memory[1]
+    if typical > 0.0 and change < repeat_ratio * typical:
+        # a repeated (or nearly repeated) frame, as frame-rate conversion leaves in many
+        # clips: nothing new was seen, so the last motion estimate holds
+        memory[2] += 1.0
+        u[...], v[...], weight[...] = last_u, last_v, last_w
+        warped[...] = current
+        scale[0], rotation[0], shift_x[0], shift_y[0] = memory[3], memory[4], memory[5], memory[6]
+        repeat[0] = True
+        return
+    memory[1] = change if typical < 0.0 else 0.9 * typical + 0.1 * change
+    gap = memory[2]
+    memory[2] = 1.0
+    h, w = current.shape
+    if h < _MIN_SIDE or w < _MIN_SIDE:
+        flow = np.zeros((h, w, 2), np.float32)
+    else:
+        flow = _flow(preset, last.astype(np.uint8), current.astype(np.uint8))
+    fu = np.ascontiguousarray(flow[..., 0]) / np.float32(gap)   # per frame interval
+    fv = np.ascontiguousarray(flow[..., 1]) / np.float32(gap)
+    weight[...] = _texture_weight(current, gain)
+    p = np.zeros(4)
+    fit_similarity(fu, fv, weight, iterations, inlier_px, _FIT_STEP, p)
+    residual_flow(fu, fv, p, compensate, u, v)
+    # the last frame moved into the current frame's coordinates by the fitted field
+    cx, cy = 0.5 * (w - 1), 0.5 * (h - 1)
+    a, b = p[0] * gap, p[1] * gap
+    m = np.array([[1.0 + a, -b, 0.0], [b, 1.0 + a, 0.0]])
+    m[0, 2] = p[2] * gap + cx - (1.0 + a) * cx + b * cy
+    m[1, 2] = p[3] * gap + cy - b * cx - (1.0 + a) * cy
+    warped[...] = cv2.warpAffine(last, m, (w, h), flags=cv2.INTER_LINEAR,
+                                 borderMode=cv2.BORDER_REPLICATE)
+    scale[0], rotation[0], shift_x[0], shift_y[0] = p[0], p[1], p[2], p[3]
+    memory[3:7] = p
+    repeat[0] = False
+    last[...] = current
+    last_u[...], last_v[...], last_w[...] = u, v, weight
+
+
+class EgoMotion(Layer):
+    """Ego-motion compensation (not from the thesis; issue 16): what the camera's own motion
+    explains, and the motion left over.
+
+    Dense optical flow from the last new frame to this one (DIS, Kroeger et al. 2016, from
+    OpenCV) is fitted by a similarity field ``u = a·x − b·y + c``, ``v = b·x + a·y + d`` about
+    the frame centre (expansion ``a``, rotation ``b``, shift ``(c, d)``, per frame), by
+    least squares weighted with the image's texture and reweighted with Tukey's biweight
+    (``inlier_px``), so that the bulk of the scene — not a large moving object — sets it.
+    Outputs: the residual flow ``u, v`` (px/frame; the flow itself with
+    ``compensate: false``), its confidence ``weight`` (gradient magnitude / ``texture_gain``,
+    at most 1), ``warped`` (the last frame moved by the fitted field, for an
+    ego-motion-compensated photoreceptor difference), the fitted parameters and ``repeat``.
+
+    Repeated frames: a frame whose mean |ΔL| is below ``repeat_ratio`` × the running typical
+    change is a repeat (frame-rate conversion leaves one every few frames in many dashcam
+    clips; 8 % of the crash clips' frames).  It holds the last estimate with ``repeat``
+    true, and the next new frame's flow is divided by the frames it spans.  A
+    library-calling kernel: graphs using it run on the step-by-step executor.
+    """
+
+    name = "ego_motion"
+    inputs = {"luminance": Port("frame", "luminance L(t), grey levels 0..255")}
+    outputs = {"u": Port("frame", "residual flow, x component, px/frame"),
+               "v": Port("frame", "residual flow, y component, px/frame"),
+               "weight": Port("frame", "confidence of the flow (texture), 0..1"),
+               "warped": Port("frame", "the last new frame moved by the fitted field"),
+               "scale": Port("scalar", "fitted expansion a (scale − 1) per frame"),
+               "rotation": Port("scalar", "fitted rotation b, rad/frame"),
+               "shift_x": Port("scalar", "fitted shift c, px/frame"),
+               "shift_y": Port("scalar", "fitted shift d, px/frame"),
+               "repeat": Port("flag", "true on a repeated frame")}
+    state = ("last", "last_u", "last_v", "last_w", "memory")
+
+    class Params(LayerParams):
+        preset: Literal["ultrafast", "fast", "medium"] = param(
+            "ultrafast", doc="DIS optical-flow preset (OpenCV)")
+        texture_gain: float = param(40.0, gt=0, unit="grey levels/px",
+                                    doc="gradient magnitude at which the flow is fully trusted")
+        iterations: int = param(4, ge=0, le=50, doc="reweighting passes of the robust fit")
+        inlier_px: float = param(1.0, gt=0, unit="px/frame",
+                                 doc="Tukey biweight scale: residuals beyond it get weight 0")
+        repeat_ratio: float = param(0.3, ge=0, lt=1, choice=True,
+                                    doc="a frame changing less than this fraction of the "
+                                        "typical change is a repeat [choice: 0.3]")
+        compensate: bool = param(True, doc="subtract the fitted field (false: raw flow, "
+                                           "the ablation)")
+
+    @classmethod
+    def initial_state(cls, params, context):
+        h, w = context.height, context.width
+        zeros = lambda: np.zeros((h, w), np.float32)
+        return {"last": zeros(), "last_u": zeros(), "last_v": zeros(), "last_w": zeros(),
+                "memory": np.zeros(7)}
+
+    @staticmethod
+    def constants(params, context):
+        return (params.preset, float(params.texture_gain), int(params.iterations),
+                float(params.inlier_px), float(params.repeat_ratio), bool(params.compensate))
+
+    kernel = staticmethod(ego_motion_kernel)
+
