@@ -24,7 +24,7 @@ inputs:
 nodes:
   ego_motion:
     layer: ego_motion
-    params: {preset: ultrafast, texture_gain: 40, inlier_px: 1.0, iterations: 4}
+    params: {preset: ultrafast, texture_gain: 40, inlier_px: 1.0, iterations: 4, scale_tau: 3}
     inputs:
       luminance: luminance
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import threading
 from typing import Literal
 
@@ -32,7 +33,7 @@ def _flow(preset: str, previous: np.ndarray, current: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True)
-def fit_similarity(fu, fv, weight, iterations, inlier_px, step, out):
+def fit_similarity(fu, fv, weight, iterations, inlier_px, step, fit_scale, out):
     """Robust least-squares fit of a similarity motion field to a dense flow.
 
     Model, with (x, y) measured from the frame centre:
@@ -83,6 +84,11 @@ def fit_similarity(fu, fv, weight, iterations, inlier_px, step, out):
                       [sx, -sy, s0, 0.0],
                       [sy, sx, 0.0, s0]])
         rhs = np.array([sxu + syv, sxv - syu, su, sv])
+        if not fit_scale:          # a rigid field: the expansion a is held at 0
+            m[0, :] = 0.0
+            m[:, 0] = 0.0
+            m[0, 0] = 1.0
+            rhs[0] = 0.0
         det = np.linalg.det(m)
         if abs(det) < 1e-12:
             break
@@ -120,7 +126,8 @@ def _texture_weight(frame: np.ndarray, gain: float) -> np.ndarray:
 
 def ego_motion_kernel(luminance, u, v, weight, warped, scale, rotation, shift_x, shift_y, repeat,
                       last, last_u, last_v, last_w, memory,
-                      preset, gain, iterations, inlier_px, repeat_ratio, compensate):
+                      preset, gain, iterations, inlier_px, repeat_ratio, compensate, fit_scale,
+                      scale_rate):
     current = np.clip(luminance, 0.0, 255.0).astype(np.float32)
     if memory[0] == 0.0:                                   # the first frame: nothing moved
         last[...] = current
@@ -156,7 +163,12 @@ def ego_motion_kernel(luminance, u, v, weight, warped, scale, rotation, shift_x,
     fv = np.ascontiguousarray(flow[..., 1]) / np.float32(gap)
     weight[...] = _texture_weight(current, gain)
     p = np.zeros(4)
-    fit_similarity(fu, fv, weight, iterations, inlier_px, _FIT_STEP, p)
+    fit_similarity(fu, fv, weight, iterations, inlier_px, _FIT_STEP, fit_scale, p)
+    # the car's speed changes slowly, an object's approach quickly: only the slow part of the
+    # fitted expansion is taken for ego-motion (warm start at the first estimate)
+    memory[7] = p[0] if memory[8] == 0.0 else memory[7] + scale_rate * (p[0] - memory[7])
+    memory[8] = 1.0
+    p[0] = min(p[0], memory[7])
     residual_flow(fu, fv, p, compensate, u, v)
     # the last frame moved into the current frame's coordinates by the fitted field
     cx, cy = 0.5 * (w - 1), 0.5 * (h - 1)
@@ -220,18 +232,30 @@ class EgoMotion(Layer):
                                         "typical change is a repeat [choice: 0.3]")
         compensate: bool = param(True, doc="subtract the fitted field (false: raw flow, "
                                            "the ablation)")
+        fit_scale: bool = param(True, choice=True,
+                                doc="fit the expansion a too (false: rotation and shift "
+                                    "only, so an expanding object is never taken for the "
+                                    "camera's motion) [choice]")
+        scale_tau: float = param(3.0, ge=0, le=3600, unit="s", choice=True,
+                                 doc="time constant of the ego-motion expansion: the fitted "
+                                     "expansion is capped by its running mean, so a sudden "
+                                     "one (an object filling the view) stays in the residual "
+                                     "(0: the frame's own fit) [choice: 3 s]")
 
     @classmethod
     def initial_state(cls, params, context):
         h, w = context.height, context.width
         zeros = lambda: np.zeros((h, w), np.float32)
         return {"last": zeros(), "last_u": zeros(), "last_v": zeros(), "last_w": zeros(),
-                "memory": np.zeros(7)}
+                "memory": np.zeros(9)}
 
     @staticmethod
     def constants(params, context):
         return (params.preset, float(params.texture_gain), int(params.iterations),
-                float(params.inlier_px), float(params.repeat_ratio), bool(params.compensate))
+                float(params.inlier_px), float(params.repeat_ratio), bool(params.compensate),
+                bool(params.fit_scale),
+                1.0 - math.exp(-1.0 / (params.scale_tau * context.fps))
+                if params.scale_tau > 0 else 1.0)
 
     kernel = staticmethod(ego_motion_kernel)
 

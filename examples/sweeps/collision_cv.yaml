@@ -1,0 +1,45 @@
+# Tuning graphs/collision.yaml without fooling ourselves (issue 16).  Twelve real clips are
+# few, so `loomgraph evaluate --cv loo` folds them: each clip is scored with the parameter
+# point chosen on the other eleven plus the synthetic driving clips, which are always in
+# the training set.  The ablations are the same graph with one stage switched off, tuned
+# and folded the same way, so each row's difference is what that stage buys.
+#
+#   loomgraph stimuli drive-set --out out/drive_set      # the synthetic clips (once)
+#   loomgraph evaluate --cv loo --sweep examples/sweeps/collision_cv.yaml --out out/evaluate/collision_cv
+#
+# What is tuned here: β of the NMP (the alarm threshold on the pooled cue), and for the
+# full graph also the adaptation time constant.  The cue's scales, its bearing factor, the
+# floor, the ego-motion expansion time constant and the membrane time constant were fixed
+# beforehand by exploration on the clips (README, "Detecting collisions in real video").
+sweep: 1
+name: collision_cv
+description: Leave-one-clip-out tuning of the collision graph and its ablations
+run: {mode: compiled}
+models:
+  collision: {graph: collision, description: the recommended graph}
+  no_ego_motion:
+    graph: collision
+    edits: [{set: {ego_motion.compensate: false}}]
+    description: raw flow, nothing subtracted
+  no_bearing:
+    graph: collision
+    edits: [{set: {cue.bearing: 0}}]
+    description: expansion alone, without the bearing term
+  no_adaptation:
+    graph: collision
+    edits: [{set: {adaptation.time_constant: 3600}}]
+    description: no adaptation (a baseline that never moves)
+parameters:
+  - grid:
+      nmp.beta: [0.002, 0.003, 0.0045, 0.0065, 0.0084, 0.012, 0.017, 0.025]
+      adaptation.time_constant: [0.67, 1.33]
+    models: [collision]
+  - grid:
+      nmp.beta: [0.002, 0.003, 0.0045, 0.0065, 0.0084, 0.012, 0.017, 0.025]
+    models: [no_ego_motion, no_bearing, no_adaptation]
+datasets:
+  clips:
+    crash: {}
+  synthetic:
+    crash: {dir: ../../out/drive_set}
+metrics: [d_r, f_a, balanced_accuracy, alarm_frame, nmp_max, time]
