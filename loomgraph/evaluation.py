@@ -62,7 +62,7 @@ def evaluate_graphs(graphs: Mapping[str, object], clips: Sequence[Clip], *, prog
                                               source_name=source.name)))
             result = graph.run(frames, fps=source.fps or graph.fps, **run_options)
             ttc = result.outputs.get("ttc")
-            nmp = result.outputs.get("nmp")
+            nmp = result.outputs.get(result.roles.get("response"))   # the NMP
             at = result.alarm_frame
             results[name].runs.append(ClipRun(
                 clip, result.frames, at,

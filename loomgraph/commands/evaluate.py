@@ -60,7 +60,7 @@ def run(args) -> int:
     if not args.graphs:
         raise ParameterError("give at least one GRAPH (e.g. loomgraph evaluate collision tpm)")
     from .. import load
-    from ..cli import graph_path, parse_sets
+    from ..inputs import graph_path, parse_sets
     from ..crash import load_clips
     from ..evaluation import evaluate_graphs
     overrides = parse_sets(args.set)
