@@ -190,10 +190,17 @@ def correlate3x3(src, weights, dst):
 
 
 @njit(cache=True, nogil=True)
-def _widened_sum(scratch, n):
-    """Σ scratch[0:n] in a fixed order: eight partial sums (x mod 8), combined
-    pairwise, then the last n mod 8 values.  Fixed, so a frame total built from row
-    sums in row order does not depend on how the rows were split among threads."""
+def row_sum(row, scratch):
+    """Σ of one row in float64, in a fixed order: eight partial sums (x mod 8), combined
+    pairwise, then the last n mod 8 values.  Fixed, so a frame total built from row sums
+    in row order does not depend on how the rows were split among threads.
+
+    ``scratch`` is a float64 array at least as long as the row: the row is widened
+    into it first (a vectorised loop), which makes the sum about a third faster than
+    widening term by term; the value is the same."""
+    n = row.shape[0]
+    for x in range(n):
+        scratch[x] = row[x]
     s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = 0.0
     full = n - n % 8
     for x in range(0, full, 8):
@@ -212,25 +219,30 @@ def _widened_sum(scratch, n):
 
 
 @njit(cache=True, nogil=True)
-def row_sum(row, scratch):
-    """Σ of one row in float64, in the fixed order of :func:`_widened_sum`.
-
-    ``scratch`` is a float64 array at least as long as the row: the row is widened
-    into it first (a vectorised loop), which makes the sum about a third faster than
-    widening term by term; the value is the same."""
-    n = row.shape[0]
-    for x in range(n):
-        scratch[x] = row[x]
-    return _widened_sum(scratch, n)
-
-
-@njit(cache=True, nogil=True)
 def row_abs_sum(row, scratch):
-    """Σ |row| in float64, in the same fixed order as :func:`row_sum`."""
+    """Σ |row| in float64, in the same fixed order as :func:`row_sum`.
+
+    The reduction is :func:`row_sum`'s, written out again on purpose: shared through a
+    helper (called or inlined), it cost TPM 3–5 % of its frame rate (`loomgraph bench
+    tpm --serial`), and a factory closure defeats Numba's on-disk cache."""
     n = row.shape[0]
     for x in range(n):
         scratch[x] = abs(row[x])
-    return _widened_sum(scratch, n)
+    s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = 0.0
+    full = n - n % 8
+    for x in range(0, full, 8):
+        s0 += scratch[x]
+        s1 += scratch[x + 1]
+        s2 += scratch[x + 2]
+        s3 += scratch[x + 3]
+        s4 += scratch[x + 4]
+        s5 += scratch[x + 5]
+        s6 += scratch[x + 6]
+        s7 += scratch[x + 7]
+    rest = 0.0
+    for x in range(full, n):
+        rest += scratch[x]
+    return ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7)) + rest
 
 
 @njit(cache=True, nogil=True)
