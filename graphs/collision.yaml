@@ -24,7 +24,7 @@ inputs:
 nodes:
   ego_motion:
     layer: ego_motion
-    params: {preset: ultrafast, texture_gain: 40, inlier_px: 1.0, iterations: 4, scale_tau: 3}
+    params: {preset: ultrafast, texture_gain: 80, inlier_px: 1.0, iterations: 4, scale_tau: 3}   # tuned: texture_gain
     inputs:
       luminance: luminance
 
@@ -38,7 +38,7 @@ nodes:
 
   adaptation:
     layer: adaptation
-    params: {time_constant: 0.67}
+    params: {time_constant: 0.67}           # tuned
     inputs:
       x: cue.cue
       repeat: ego_motion.repeat
@@ -53,7 +53,7 @@ nodes:
 
   nmp:                      # B3, eq. 3.23: NMP = 1 − exp(−MP / (β · n_cell))
     layer: nmp
-    params: {activation: exponential, beta: 0.0084}
+    params: {activation: exponential, beta: 0.0065}   # tuned
     inputs:
       mp: membrane.mp
 
@@ -65,7 +65,7 @@ nodes:
 
   alarm:                    # B6, eq. 3.25
     layer: alarm
-    params: {n_sp: 1, n_ts: 1}
+    params: {n_sp: 2, n_ts: 3}              # tuned: n_sp
     inputs:
       spike: spiking.spike
 

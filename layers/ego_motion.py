@@ -138,7 +138,7 @@ def ego_motion_kernel(luminance, u, v, weight, warped, scale, rotation, shift_x,
         last_w[...] = weight
         warped[...] = current
         scale[0] = rotation[0] = shift_x[0] = shift_y[0] = 0.0
-        repeat[0] = False
+        repeat[0] = True               # no motion has been measured yet
         return
     change = cv2.norm(current, last, cv2.NORM_L1) / current.size
     typical = memory[1]
@@ -199,7 +199,9 @@ class EgoMotion(Layer):
     at most 1), ``warped`` (the last frame moved by the fitted field, for an
     ego-motion-compensated photoreceptor difference), the fitted parameters and ``repeat``.
 
-    Repeated frames: a frame whose mean |ΔL| is below ``repeat_ratio`` × the running typical
+    The first frame has no motion to measure and is flagged as a repeat, so that what
+    adapts to the flow starts from the first measured flow.  Repeated frames: a frame
+    whose mean |ΔL| is below ``repeat_ratio`` × the running typical
     change is a repeat (frame-rate conversion leaves one every few frames in many dashcam
     clips; 8 % of the crash clips' frames).  It holds the last estimate with ``repeat``
     true, and the next new frame's flow is divided by the frames it spans.  A

@@ -8,7 +8,8 @@
 #   loomgraph evaluate --cv loo --sweep examples/sweeps/collision_cv.yaml --out out/evaluate/collision_cv
 #
 # What is tuned here: β of the NMP (the alarm threshold on the pooled cue), and for the
-# full graph also the adaptation time constant.  The cue's scales, its bearing factor, the
+# full graph also the adaptation time constant, how many spikes in 3 frames alarm, and
+# the texture gain that sets how much the flow of faint texture (asphalt) is trusted.  The cue's scales, its bearing factor, the
 # floor, the ego-motion expansion time constant and the membrane time constant were fixed
 # beforehand by exploration on the clips (README, "Detecting collisions in real video").
 sweep: 1
@@ -31,11 +32,14 @@ models:
     description: no adaptation (a baseline that never moves)
 parameters:
   - grid:
-      nmp.beta: [0.002, 0.003, 0.0045, 0.0065, 0.0084, 0.012, 0.017, 0.025]
+      nmp.beta: [0.0045, 0.0065, 0.0084, 0.012]
       adaptation.time_constant: [0.67, 1.33]
+      alarm.n_sp: [1, 2]
+      ego_motion.texture_gain: [40, 80]
     models: [collision]
   - grid:
-      nmp.beta: [0.002, 0.003, 0.0045, 0.0065, 0.0084, 0.012, 0.017, 0.025]
+      nmp.beta: [0.002, 0.003, 0.0045, 0.0065, 0.0084, 0.012, 0.017, 0.025, 0.035, 0.05,
+                 0.07, 0.1]
     models: [no_ego_motion, no_bearing, no_adaptation]
 datasets:
   clips:

@@ -3,7 +3,7 @@
     loomgraph stimuli list
     loomgraph stimuli NAME                      # its parameters, defaults and units
     loomgraph stimuli NAME --out FILE.npy [--set k=v]... [--size HxW] [--fps F] [--seed S]
-    loomgraph stimuli drive-set --out DIR [--size HxW] [--fps F] [--seed S]
+    loomgraph stimuli drive-set --out DIR [--takes N] [--size HxW] [--fps F] [--seed S]
 
 The file holds a (T, H, W) float32 array of grey levels 0..255 (``.npy``, or ``.npz``
 with the array named ``frames``), ready for ``loomgraph run GRAPH FILE --fps F``.
@@ -34,6 +34,8 @@ def register(subparsers) -> None:
     p.add_argument("--size", help="frame size HxW in px (default 96x128)")
     p.add_argument("--fps", type=float, default=30.0, help="frame rate (default 30)")
     p.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
+    p.add_argument("--takes", type=int, default=2,
+                   help="drive-set: renderings of each scenario (default 2)")
     p.set_defaults(func=run)
 
 
@@ -46,8 +48,10 @@ def _drive_set(args) -> int:
     if args.set:
         raise ParameterError("drive-set takes no --set: its scenarios are fixed "
                              "(loomgraph.stimuli.drive_set.SCENARIOS)")
-    rows = write_drive_set(args.out, seed=args.seed, size=parse_size(args.size) or (96, 128),
-                           fps=args.fps)
+    if args.takes < 1:
+        raise ParameterError(f"--takes {args.takes}: give at least 1")
+    rows = write_drive_set(args.out, seed=args.seed, takes=args.takes,
+                           size=parse_size(args.size) or (96, 128), fps=args.fps)
     hits = sum(r["collision"] for r in rows)
     print(f"{args.out}: {len(rows)} synthetic driving clips ({hits} collisions) and labels.csv "
           f"(score them with: loomgraph evaluate collision --clips {args.out})")

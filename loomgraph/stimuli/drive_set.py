@@ -6,7 +6,8 @@ and sweeps (``crash: {dir: DIR}``) score them with the same timely rule as the r
 The scenarios vary the car's speed, the object's closing speed, texture and contact time,
 and the negatives cover what fools a looming detector on the road: plain driving, a turn,
 a car passing in the next lane, one crossing ahead, one receding, fast driving on a wide
-road.  ``seed`` changes the road shake and the textures' placement, not the scenarios.
+road.  Each scenario is rendered ``takes`` times; ``seed`` and the take change the road
+shake, not the scenario.
 """
 
 from __future__ import annotations
@@ -48,22 +49,25 @@ SCENARIOS: dict[str, tuple[dict, str]] = {
 }
 
 
-def write_drive_set(folder: str | os.PathLike, *, seed: int = 0, size=(96, 128),
-                    fps: float = 30.0) -> list[dict]:
-    """Render every scenario into ``folder`` (created); returns the labels' rows."""
+def write_drive_set(folder: str | os.PathLike, *, seed: int = 0, takes: int = 2,
+                    size=(96, 128), fps: float = 30.0) -> list[dict]:
+    """Render every scenario ``takes`` times (different shake and texture placement) into
+    ``folder`` (created), as ``NAME_tK.npy``; returns the labels' rows."""
     out = Path(folder)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise InputError(f"{out}: cannot create the folder ({exc.strerror or exc})") from None
     rows = []
-    for i, (name, (params, notes)) in enumerate(SCENARIOS.items()):
-        frames = generate("drive", params, size=size, fps=fps, seed=seed * 1000 + i)
-        contact = contact_frame(DriveParams(**params), fps)
-        _write_npy(out / f"{name}.npy", frames)
-        rows.append({"clip": name, "collision": int(contact is not None), "light": "day",
-                     "contact_frame": "" if contact is None else contact,
-                     "notes": f"synthetic drive: {notes}"})
+    for take in range(takes):
+        for i, (name, (params, notes)) in enumerate(SCENARIOS.items()):
+            frames = generate("drive", params, size=size, fps=fps,
+                              seed=seed * 1000 + take * 100 + i)
+            contact = contact_frame(DriveParams(**params), fps)
+            _write_npy(out / f"{name}_t{take}.npy", frames)
+            rows.append({"clip": f"{name}_t{take}", "collision": int(contact is not None),
+                         "light": "day", "contact_frame": "" if contact is None else contact,
+                         "notes": f"synthetic drive: {notes}"})
     text = io.StringIO()
     writer = csv.DictWriter(text, ["clip", "collision", "light", "contact_frame", "notes"],
                             lineterminator="\n")

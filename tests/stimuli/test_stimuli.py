@@ -442,3 +442,48 @@ def test_noise_modes_of_eq_3_31():
     assert len(np.unique(pixel)) > 100
     with pytest.raises(ValueError):
         add_uniform_noise(base, 20, mode="pixels")
+
+
+# ----------------------------------------------------------------------------- drive
+
+
+def test_drive_approach_grows_until_contact():
+    from loomgraph.stimuli.drive import DriveParams, contact_frame
+    params = {"object": "approach", "duration": 2.0, "contact": 1.5, "shake": 0.0, "sway": 0.0,
+              "object_texture": "camera"}
+    frames = generate("drive", params, size=SIZE)
+    assert frames.shape == (60, *SIZE)
+    assert contact_frame(DriveParams(**params), 30) == 45
+    plain = generate("drive", {**params, "object": "none"}, size=SIZE)
+    covered = [(np.abs(frames[t] - plain[t]) > 1).mean() for t in (5, 30, 45)]
+    assert covered[0] < covered[1] < covered[2] and covered[2] > 0.5
+
+
+def test_drive_is_deterministic_per_seed_and_moves_forward():
+    a = generate("drive", {"duration": 0.5}, size=SIZE, seed=1)
+    b = generate("drive", {"duration": 0.5}, size=SIZE, seed=1)
+    c = generate("drive", {"duration": 0.5}, size=SIZE, seed=2)
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
+    assert np.abs(np.diff(a, axis=0)).mean() > 1          # the road flows past
+
+
+def test_drive_other_objects_have_no_contact_frame():
+    from loomgraph.stimuli.drive import DriveParams, contact_frame
+    for motion in ("none", "pass", "cross", "recede"):
+        assert contact_frame(DriveParams(object=motion), 30) is None
+
+
+def test_drive_contact_must_fall_inside_the_clip():
+    with pytest.raises(InputError, match="contact"):
+        generate("drive", {"object": "approach", "duration": 1.0, "contact": 2.0}, size=SIZE)
+
+
+def test_drive_set_writes_a_labelled_folder(tmp_path):
+    from loomgraph.crash import load_clips
+    from loomgraph.stimuli.drive_set import SCENARIOS, write_drive_set
+    write_drive_set(tmp_path, size=(24, 32), takes=1)
+    clips = load_clips(tmp_path)
+    assert [c.name for c in clips] == [f"{n}_t0" for n in SCENARIOS]
+    assert {c.name for c in clips if c.collision} == {f"{n}_t0" for n in SCENARIOS
+                                                      if "approach" in n}
+    assert all(c.contact_frame for c in clips if c.collision)

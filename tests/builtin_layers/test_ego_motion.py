@@ -1,0 +1,87 @@
+import numpy as np
+import pytest
+from scipy.ndimage import shift as nd_shift
+
+from layers.ego_motion import EgoMotion
+
+from ._stepper import Stepper
+
+
+def texture(h=48, w=64, seed=0):
+    rng = np.random.default_rng(seed)
+    import cv2
+    return cv2.GaussianBlur((rng.random((h, w)) * 255).astype(np.float32), (0, 0), 1.5) * 3 - 255
+
+
+def zoom(image, factor):
+    import cv2
+    h, w = image.shape
+    m = cv2.getRotationMatrix2D(((w - 1) / 2, (h - 1) / 2), 0.0, factor)
+    return cv2.warpAffine(image, m, (w, h), borderMode=cv2.BORDER_REFLECT)
+
+
+def outputs(step, frame):
+    u, v, weight, warped, scale, rotation, sx, sy, repeat = step(frame)
+    return dict(u=u, v=v, weight=weight, warped=warped, scale=scale[0], rotation=rotation[0],
+                shift_x=sx[0], shift_y=sy[0], repeat=bool(repeat[0]))
+
+
+def test_a_panning_camera_is_explained_by_the_fit():
+    step = Stepper(EgoMotion)
+    base = np.clip(texture(), 0, 255)
+    outputs(step, base)
+    out = outputs(step, np.clip(nd_shift(base, (0.0, 1.5), mode="reflect"), 0, 255))
+    assert out["shift_x"] == pytest.approx(1.5, abs=0.2)
+    assert abs(out["shift_y"]) < 0.2
+    inner = (slice(8, -8), slice(8, -8))
+    assert np.median(np.abs(out["u"][inner])) < 0.2     # nothing left over
+
+
+def test_forward_motion_is_fitted_as_expansion():
+    step = Stepper(EgoMotion, scale_tau=0.0)
+    base = np.clip(texture(), 0, 255)
+    outputs(step, base)
+    out = outputs(step, np.clip(zoom(base, 1.03), 0, 255))
+    assert out["scale"] == pytest.approx(0.03, abs=0.008)
+
+
+def test_a_sudden_expansion_stays_in_the_residual():
+    # with the default scale_tau the expansion that appears at once is not taken for the
+    # camera's: it is left in the residual flow, which points outwards
+    step = Stepper(EgoMotion)
+    base = np.clip(texture(), 0, 255)
+    outputs(step, base)
+    outputs(step, base)
+    out = outputs(step, np.clip(zoom(base, 1.04), 0, 255))
+    assert out["scale"] < 0.01
+    h, w = base.shape
+    assert out["u"][h // 2, w - 10] > 0.5 and out["u"][h // 2, 10] < -0.5
+
+
+def test_a_repeated_frame_holds_the_estimate():
+    step = Stepper(EgoMotion)
+    base = np.clip(texture(), 0, 255)
+    moved = np.clip(nd_shift(base, (0.0, 1.0), mode="reflect"), 0, 255)
+    outputs(step, base)
+    first = outputs(step, moved)
+    again = outputs(step, moved + 0.01)
+    assert not first["repeat"] and again["repeat"]
+    assert np.array_equal(first["u"], again["u"]) and again["shift_x"] == first["shift_x"]
+
+
+def test_without_compensation_the_raw_flow_comes_out():
+    step = Stepper(EgoMotion, compensate=False)
+    base = np.clip(texture(), 0, 255)
+    outputs(step, base)
+    out = outputs(step, np.clip(nd_shift(base, (0.0, 1.5), mode="reflect"), 0, 255))
+    assert np.median(out["u"][8:-8, 8:-8]) == pytest.approx(1.5, abs=0.25)
+
+
+def test_warped_frame_lines_up_with_the_current_one():
+    step = Stepper(EgoMotion)
+    base = np.clip(texture(), 0, 255)
+    moved = np.clip(nd_shift(base, (1.0, 2.0), mode="reflect"), 0, 255)
+    outputs(step, base)
+    out = outputs(step, moved)
+    inner = (slice(8, -8), slice(8, -8))
+    assert np.abs(out["warped"] - moved)[inner].mean() < 0.3 * np.abs(base - moved)[inner].mean()

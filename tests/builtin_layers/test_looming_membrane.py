@@ -1,0 +1,35 @@
+import math
+
+import numpy as np
+import pytest
+
+from layers.looming_membrane import LoomingMembrane
+
+from ._stepper import Stepper
+
+
+def test_pooled_excess_on_a_leaky_membrane_and_the_time_to_contact():
+    step = Stepper(LoomingMembrane, size=(2, 2), floor=0.5, membrane_tau=0.1)
+    k = math.exp(-1.0 / 3.0)
+    cue = np.array([[1.5, 0.2], [2.5, 0.5]], np.float32)        # excess 1.0 and 2.0
+    expansion = np.array([[2.0, 9.0], [5.0, 9.0]], np.float32)
+    no = np.array([False])
+    mp, ttc = step(cue, expansion, no)
+    assert mp[0] == pytest.approx((1 - k) * 3.0)
+    assert ttc[0] == pytest.approx(1.0 / ((1.0 * 2.0 + 2.0 * 5.0) / 3.0))
+    mp2, _ = step(cue, expansion, no)
+    assert mp2[0] == pytest.approx(k * (1 - k) * 3.0 + (1 - k) * 3.0)
+
+
+def test_nothing_excited_means_no_time_to_contact():
+    step = Stepper(LoomingMembrane, size=(2, 2))
+    mp, ttc = step(np.zeros((2, 2), np.float32), np.ones((2, 2), np.float32), np.array([False]))
+    assert mp[0] == 0.0 and math.isinf(ttc[0])
+
+
+def test_a_repeated_frame_holds_the_membrane():
+    step = Stepper(LoomingMembrane, size=(1, 1), floor=0.0)
+    no, yes = np.array([False]), np.array([True])
+    mp, _ = step(np.full((1, 1), 3.0, np.float32), np.ones((1, 1), np.float32), no)
+    held, _ = step(np.full((1, 1), 30.0, np.float32), np.ones((1, 1), np.float32), yes)
+    assert held[0] == mp[0]
