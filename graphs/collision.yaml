@@ -53,7 +53,7 @@ nodes:
 
   nmp:                      # B3, eq. 3.23: NMP = 1 − exp(−MP / (β · n_cell))
     layer: nmp
-    params: {activation: exponential, beta: 0.0065}   # tuned
+    params: {activation: exponential, beta: 0.0084}   # tuned
     inputs:
       mp: membrane.mp
 
@@ -65,7 +65,7 @@ nodes:
 
   alarm:                    # B6, eq. 3.25
     layer: alarm
-    params: {n_sp: 2, n_ts: 3}              # tuned: n_sp
+    params: {n_sp: 1, n_ts: 3}              # tuned: n_sp
     inputs:
       spike: spiking.spike
 

@@ -2,7 +2,9 @@
 # few, so `loomgraph evaluate --cv loo` folds them: each clip is scored with the parameter
 # point chosen on the other eleven plus the synthetic driving clips, which are always in
 # the training set.  The ablations are the same graph with one stage switched off, tuned
-# and folded the same way, so each row's difference is what that stage buys.
+# and folded the same way, so each row's difference is what that stage buys.  The thesis'
+# looming, translating, receding, diverging, grating and panning stimuli are in the
+# training set too, so a point that loses the synthetic selectivity is not chosen.
 #
 #   loomgraph stimuli drive-set --out out/drive_set      # the synthetic clips (once)
 #   loomgraph evaluate --cv loo --sweep examples/sweeps/collision_cv.yaml --out out/evaluate/collision_cv
@@ -46,4 +48,24 @@ datasets:
     crash: {}
   synthetic:
     crash: {dir: ../../out/drive_set}
+  # the thesis' stimuli: the graph must alarm on every looming disk and on no other motion
+  looming:
+    stimulus: looming
+    params: {background_lum: [255, 191, 128, 64]}
+  looming_light:
+    stimulus: looming
+    params: {object_lum: 255, background_lum: 0}
+  translating:
+    stimulus: translating
+    params: {speed: [30, 100]}
+  receding:
+    stimulus: receding
+  diverging:
+    stimulus: diverging
+    params: {speed: [10, 30]}
+  grating:
+    stimulus: grating
+  panning:
+    stimulus: panning
+    params: {texture: [grass, brick]}
 metrics: [d_r, f_a, balanced_accuracy, alarm_frame, nmp_max, time]
