@@ -15,7 +15,7 @@ from loomgraph import Layer, LayerParams, Port, param
 _PRESETS = {"ultrafast": cv2.DISOPTICAL_FLOW_PRESET_ULTRAFAST,
             "fast": cv2.DISOPTICAL_FLOW_PRESET_FAST,
             "medium": cv2.DISOPTICAL_FLOW_PRESET_MEDIUM}
-_FIT_STEP = 2          # the similarity fit samples every 2nd row and column
+_FIT_STEP = 3          # the similarity fit samples every 3rd row and column
 _MIN_SIDE = 16          # DIS needs a few pyramid levels; smaller frames get zero flow
 _DIS: dict[str, object] = {}
 _DIS_LOCK = threading.Lock()

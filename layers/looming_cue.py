@@ -41,30 +41,26 @@ def cue_at_scale(su, sv, sw, radius, isotropic, fps, spacing, cue, expansion):
                 expansion[i, j] = fps * d
 
 
-def _shrink(image: np.ndarray, size: tuple[int, int]) -> np.ndarray:
-    return cv2.resize(image, size, interpolation=cv2.INTER_AREA)
-
-
 def looming_cue_kernel(u, v, weight, cue, expansion, sigmas, bearing, isotropic, fps, grid):
     h, w = u.shape
     # the smoothed fields vary on the scale of σ ≥ grid px, so they are computed on a grid
-    # of `grid` px (area averages) and interpolated back: 16× fewer pixels at grid 4
+    # of `grid` px (area averages) and interpolated back: 16× fewer pixels at grid 4.
+    # w, w·u and w·v go through OpenCV as the three channels of one image (one call each)
     small = (max(1, round(w / grid)), max(1, round(h / grid)))
     spacing = w / small[0]
-    sw0, su0, sv0 = (_shrink(weight, small), _shrink(weight * u, small),
-                     _shrink(weight * v, small))
+    fields = cv2.resize(np.dstack((weight, weight * u, weight * v)), small,
+                        interpolation=cv2.INTER_AREA).reshape(small[1], small[0], 3)
     coarse_cue = np.full((small[1], small[0]), -np.inf, np.float32)
     coarse_exp = np.zeros((small[1], small[0]), np.float32)
     for sigma in sigmas:
-        s = sigma / spacing
-        sw = cv2.GaussianBlur(sw0, (0, 0), s)
-        su = cv2.GaussianBlur(su0, (0, 0), s)
-        sv = cv2.GaussianBlur(sv0, (0, 0), s)
-        cue_at_scale(su, sv, sw, bearing * sigma, isotropic, fps, spacing, coarse_cue,
-                     coarse_exp)
+        smooth = cv2.GaussianBlur(fields, (0, 0), sigma / spacing).reshape(fields.shape)
+        cue_at_scale(smooth[..., 1], smooth[..., 2], smooth[..., 0], bearing * sigma,
+                     isotropic, fps, spacing, coarse_cue, coarse_exp)
     np.copyto(coarse_cue, 0.0, where=~np.isfinite(coarse_cue))
-    cue[...] = cv2.resize(coarse_cue, (w, h), interpolation=cv2.INTER_LINEAR)
-    expansion[...] = cv2.resize(coarse_exp, (w, h), interpolation=cv2.INTER_LINEAR)
+    both = cv2.resize(np.dstack((coarse_cue, coarse_exp)), (w, h),
+                      interpolation=cv2.INTER_LINEAR)
+    cue[...] = both[..., 0]
+    expansion[...] = both[..., 1]
 
 
 class LoomingCue(Layer):
