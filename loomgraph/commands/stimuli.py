@@ -41,7 +41,7 @@ def register(subparsers) -> None:
 
 def _drive_set(args) -> int:
     """Synthetic driving clips in the crash folder's layout (labels.csv + one .npy each)."""
-    from ..cli import parse_size
+    from ..inputs import parse_size
     from ..stimuli.drive_set import write_drive_set
     if not args.out:
         raise ParameterError("loomgraph stimuli drive-set needs --out DIR (a folder)")
