@@ -1,8 +1,8 @@
 """Yardsticks for ``loomgraph bench``: the same models written without the framework.
 
-* :mod:`benchmarks.tpm_numpy` — TPM in plain, vectorised numpy, one frame at a
+* :mod:`loomgraph.benchmarks.tpm_numpy` — TPM in plain, vectorised numpy, one frame at a
   time (what a straightforward port of the thesis' MATLAB code looks like);
-* :mod:`benchmarks.tpm_fused` — TPM hand-fused into one Numba function that
+* :mod:`loomgraph.benchmarks.tpm_fused` — TPM hand-fused into one Numba function that
   loops over the frames itself (what an expert would write for one model).
 
 Both read their parameters from a TPM graph, so they compute the graph's

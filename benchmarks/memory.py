@@ -1,6 +1,6 @@
 """Peak memory of `loomgraph run` on long 1080p videos: it must not grow with the length.
 
-    python -m benchmarks.memory [--minutes 1 10] [--graph tpm] [--keep DIR]
+    python -m loomgraph.benchmarks.memory [--minutes 1 10] [--graph tpm] [--keep DIR]
 
 For each length a synthetic 1920 × 1080, 30 fps video is written with PyAV (a
 textured disk looming over a moving photograph, MPEG-4, in a temporary folder
@@ -29,7 +29,8 @@ SIZE = (1080, 1920)
 def scene(frames: int, seed: int = 0):
     """Frames of a grey photograph panning sideways with a dark disk growing over it."""
     import cv2
-    from skimage import data
+    from loomgraph.extras import require
+    data = require("skimage.data", "the memory benchmark")
     h, w = SIZE
     base = cv2.resize(data.camera(), (2 * w, h), interpolation=cv2.INTER_LINEAR)
     yy, xx = np.mgrid[0:h, 0:w]

@@ -11,9 +11,9 @@ threads itself) in wall time.  Ratios are taken between numbers measured in
 the same run.
 
 Yardsticks: TPM-shaped graphs get the plain-numpy and the hand-fused Numba
-versions (:mod:`benchmarks.tpm_numpy`, :mod:`benchmarks.tpm_fused`);
+versions (:mod:`loomgraph.benchmarks.tpm_numpy`, :mod:`loomgraph.benchmarks.tpm_fused`);
 dark adaptation gets OpenCV's CLAHE on the same images
-(:mod:`benchmarks.clahe`).  The thesis' MATLAB timings (MODELS.md §6) are the
+(:mod:`loomgraph.benchmarks.clahe`).  The thesis' MATLAB timings (MODELS.md §6) are the
 last column.
 """
 
@@ -110,7 +110,8 @@ def clip_for(graph, size: tuple[int, int], n: int, spec: str | None) -> np.ndarr
 def dim_photograph(size: tuple[int, int]) -> np.ndarray:
     """A colour photograph (scikit-image's astronaut) at ``size``, dimmed to a quarter."""
     import cv2
-    from skimage import data
+    from loomgraph.extras import require
+    data = require("skimage.data", "the dark-adaptation benchmark")
     image = cv2.resize(data.astronaut(), (size[1], size[0]), interpolation=cv2.INTER_LINEAR)
     return (image.astype(np.float32) * 0.25).astype(np.uint8)
 

@@ -24,7 +24,7 @@ import math
 import numpy as np
 from numba import njit
 
-from layers._stencil import correlate3x3_rows, row_abs_sum, row_max, row_sum
+from loomgraph.layers._stencil import correlate3x3_rows, row_abs_sum, row_max, row_sum
 
 from .tpm_params import TPMParams
 

@@ -1,6 +1,6 @@
 """Warm-up: the first run of an already-cached graph in a new process.
 
-    python -m benchmarks.warmup [GRAPH...] [--size HxW]
+    python -m loomgraph.benchmarks.warmup [GRAPH...] [--size HxW]
 
 Each graph is run once in a child process so that every kernel and the
 generated loop are in the on-disk caches, then timed in fresh child processes:

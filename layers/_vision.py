@@ -10,6 +10,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from loomgraph.extras import require
+
 
 def to_uint8(frame: np.ndarray) -> np.ndarray:
     """A 0..255 float frame as the uint8 image OpenCV's detectors expect (rounded, clipped)."""
@@ -73,7 +75,7 @@ def surf_features(image: np.ndarray, threshold: float, upsample: int = 1,
     ``upsample`` > 1 enlarges the image first (bilinear) and maps the keypoints back: on a
     96 × 128 frame mahotas finds about a dozen keypoints, on the doubled frame about a hundred.
     """
-    from mahotas.features import surf
+    surf = require("mahotas.features.surf", "SURF (FD-S)")
     if upsample > 1:
         image = cv2.resize(image, None, fx=upsample, fy=upsample, interpolation=cv2.INTER_LINEAR)
     rows = surf.surf(image, threshold=float(threshold), max_points=int(max_features),

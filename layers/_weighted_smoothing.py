@@ -15,9 +15,13 @@ weights and a constant μ, :func:`screened_poisson` solves it exactly by the DCT
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.fft import dctn, idctn
-from scipy.sparse.linalg import splu
+
+from loomgraph.extras import Optional
+
+FEATURE = "the LIME, BIMEF and Tanaka enhancers"
+sp = Optional("scipy.sparse", FEATURE)
+sparse_linalg = Optional("scipy.sparse.linalg", FEATURE)
+fft = Optional("scipy.fft", FEATURE)
 
 
 def _difference(n: int) -> sp.csr_matrix:
@@ -61,7 +65,7 @@ def solve(b: np.ndarray, wx: np.ndarray, wy: np.ndarray, lam: float, *,
         return (rhs / a.diagonal()).reshape(h, w)
     # the matrix is symmetric positive definite: a minimum-degree ordering of AᵀA + A
     # roughly halves SuperLU's fill-in compared with the default COLAMD
-    lu = splu(a.tocsc(), permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+    lu = sparse_linalg.splu(a.tocsc(), permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
     return lu.solve(rhs).reshape(h, w)
 
 
@@ -84,4 +88,4 @@ def screened_poisson(rhs: np.ndarray, c: float) -> np.ndarray:
     h, w = rhs.shape
     eig = (2 - 2 * np.cos(np.pi * np.arange(h) / h))[:, None] + \
           (2 - 2 * np.cos(np.pi * np.arange(w) / w))[None, :]
-    return idctn(dctn(rhs, norm="ortho") / (eig + c), norm="ortho")
+    return fft.idctn(fft.dctn(rhs, norm="ortho") / (eig + c), norm="ortho")

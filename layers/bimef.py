@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.extras import require
 
 from ._weighted_smoothing import gradients, solve
 
@@ -54,7 +54,7 @@ def bimef_enhance(rgb: np.ndarray, *, mu: float, a: float, b: float, lam: float,
     is_dark = cv2.resize(t, (50, 50), interpolation=cv2.INTER_AREA) < dark
     if is_dark.any():
         y_dark = y[is_dark]
-        k = float(minimize_scalar(lambda kk: -image_entropy(brightness_transfer(y_dark, kk, a, b)),
+        k = float(require("scipy.optimize", "the BIMEF enhancer").minimize_scalar(lambda kk: -image_entropy(brightness_transfer(y_dark, kk, a, b)),
                                   bounds=(1.0, k_max), method="bounded").x)
         exposed = np.minimum(brightness_transfer(image, k, a, b), 1.0)
     else:

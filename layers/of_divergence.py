@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.distance import pdist
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.extras import require
 
 from ._vision import fast_corners, lk_track, to_uint8
 
@@ -19,6 +19,7 @@ def corner_divergence(previous: np.ndarray, current: np.ndarray, *, fast_thresho
     before, after = corners[ok], moved[ok]
     if len(before) < 2:
         return 0.0, int(len(before))
+    pdist = require("scipy.spatial.distance", "OF-D (corner divergence)").pdist
     d0 = pdist(before.astype(np.float64))
     d1 = pdist(after.astype(np.float64))
     keep = d0 >= min_pair_distance

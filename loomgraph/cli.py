@@ -13,16 +13,7 @@ from pathlib import Path
 
 from .errors import LoomgraphError, ParameterError
 
-REPO_GRAPHS = Path(__file__).resolve().parents[1] / "graphs"
-
-
-def graph_path(text: str) -> Path:
-    """A graph file path; a bare name like ``tpm`` means ``graphs/tpm.yaml``."""
-    path = Path(text)
-    if path.exists() or path.suffix in (".yaml", ".yml"):
-        return path
-    candidate = REPO_GRAPHS / f"{text}.yaml"
-    return candidate if candidate.exists() else path
+from .graphfiles import bundled, graph_path  # noqa: F401 (graph_path: used by commands/)
 
 
 def parse_size(text: str | None) -> tuple[int, int] | None:
@@ -133,7 +124,7 @@ def _warm_up(graph, source, size, fps, args) -> None:
 def cmd_demo(args) -> int:
     from . import load
     from .output import write_result
-    graph = load(REPO_GRAPHS / "tpm.yaml")
+    graph = load(bundled("tpm"))
     source = open_input("stimulus:looming", graph.size, graph.fps)
     result = graph.run(source, fps=graph.fps)
     files = write_result(result, args.out)

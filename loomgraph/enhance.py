@@ -28,7 +28,6 @@ import numpy as np
 from .errors import GraphFileError, InputError, LoomgraphError, ParameterError, did_you_mean
 from .media import IMAGE_EXTENSIONS, VIDEO_EXTENSIONS
 
-GRAPHS = Path(__file__).resolve().parents[1] / "graphs"
 DEFAULT_METHOD = "dark_adaptation"
 OUTPUT = "enhanced"
 CHUNK = 16
@@ -39,8 +38,9 @@ CHUNK = 16
 
 def methods() -> dict[str, Path]:
     """Method name → graph file: ``dark_adaptation`` and every ``graphs/enhance_NAME.yaml``."""
-    found = {DEFAULT_METHOD: GRAPHS / "dark_adaptation.yaml"}
-    for path in sorted(GRAPHS.glob("enhance_*.yaml")):
+    from .graphfiles import bundled, bundled_dir
+    found = {DEFAULT_METHOD: bundled(DEFAULT_METHOD)}
+    for path in sorted(bundled_dir().glob("enhance_*.yaml")):
         found[path.stem[len("enhance_"):]] = path
     return found
 

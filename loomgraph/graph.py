@@ -119,8 +119,9 @@ class Graph:
 
 def load(path: str | Path, *, registry: Registry | None = None,
          overrides: Mapping[str, Any] | None = None) -> Graph:
-    """Load and validate a graph file."""
-    graph = _build(read_yaml(path), registry or default_registry())
+    """Load and validate a graph file: a path, or a bundled graph's name (``"tpm"``)."""
+    from .graphfiles import graph_path
+    graph = _build(read_yaml(graph_path(path)), registry or default_registry())
     return _apply_overrides(graph, overrides) if overrides else graph
 
 

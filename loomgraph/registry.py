@@ -3,7 +3,7 @@
 An entry point may name a :class:`~loomgraph.layer.Layer` subclass, an
 iterable of them, or a callable returning such an iterable.  The built-in
 ``layers`` package registers through the same group (``builtin =
-layers:builtin_layers`` in pyproject.toml), so it is simply the first plugin.
+loomgraph.layers:builtin_layers`` in pyproject.toml), so it is simply the first plugin.
 Graph files can only name registered layer types; they never import dotted
 paths.
 """
@@ -94,8 +94,8 @@ def _load_entry_points(registry: Registry) -> None:
     if not any(ep.name == "builtin" for ep in eps):
         # Running from a source tree that was never `pip install`ed: the
         # built-in library is still the first plugin, found by import.
-        from layers import builtin_layers
-        registry.register_all(builtin_layers(), "layers (source tree)")
+        from loomgraph.layers import builtin_layers
+        registry.register_all(builtin_layers(), "loomgraph.layers (source tree)")
     for ep in sorted(eps, key=lambda e: (e.name != "builtin", e.name)):
         source = f"entry point '{ep.name}' ({ep.value})"
         try:

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import loomgraph
-from benchmarks import clahe, suite, tpm_fused, tpm_numpy
-from benchmarks.tpm_params import is_tpm, tpm_params
+from loomgraph.benchmarks import clahe, suite, tpm_fused, tpm_numpy
+from loomgraph.benchmarks.tpm_params import is_tpm, tpm_params
 from loomgraph.cli import main
 from loomgraph.stimuli import generate
 

@@ -62,7 +62,7 @@ def reference_correlate3x3(src, weights, dst):
 
 
 def test_fast_stencil_equals_the_plain_triple_loop():
-    from layers._stencil import KERNELS, correlate3x3
+    from loomgraph.layers._stencil import KERNELS, correlate3x3
     rng = np.random.default_rng(0)
     for shape in ((1, 1), (1, 4), (4, 1), (2, 2), (3, 3), (5, 7), (96, 128)):
         for weights in list(KERNELS.values()) + [rng.normal(size=(3, 3)).astype(np.float32)]:
@@ -76,7 +76,7 @@ def test_fast_stencil_equals_the_plain_triple_loop():
 def test_frame_sums_match_a_plain_float64_sum():
     # The row sums take a fixed order (8 partial sums per row, rows in order); that order
     # is a rounding-level choice: it must agree with the plain sequential sum to ~1e-15.
-    from layers._stencil import row_abs_sum, row_sum
+    from loomgraph.layers._stencil import row_abs_sum, row_sum
     rng = np.random.default_rng(1)
     for n in (0, 1, 7, 8, 9, 128, 1283):
         row = (rng.random(n) * 255 - 60).astype(np.float32)

@@ -70,7 +70,7 @@ def test_lookup_table_and_float_paths_agree():
 
 
 def curve(n, mean):
-    from layers.dark_adaptation import normalised_response
+    from loomgraph.layers.dark_adaptation import normalised_response
     psi = np.array([normalised_response(float(v), n, mean) for v in range(256)])
     return (psi - psi.min()) / (psi.max() - psi.min())
 
@@ -89,7 +89,7 @@ def test_fig_5_5_n_0_4_gives_the_most_consistent_curves():
 
 
 def test_fig_4_5_the_fourth_combination_varies_least_across_channels():
-    from layers.dark_adaptation import normalised_response
+    from loomgraph.layers.dark_adaptation import normalised_response
     combos = ((0.9, 0.5, 0.1), (0.8, 0.5, 0.2), (0.7, 0.5, 0.3), (0.6, 0.5, 0.4))
     spread = [np.mean(np.ptp([[normalised_response(float(v), n, 50.0) for v in range(256)]
                               for n in combo], axis=0)) for combo in combos]

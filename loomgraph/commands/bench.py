@@ -32,12 +32,12 @@ def register(subparsers) -> None:
 def run(args) -> int:
     import numba
 
-    from benchmarks import suite
+    from loomgraph.benchmarks import suite
 
     from .. import load
-    from ..cli import REPO_GRAPHS, graph_path, parse_sets, parse_size
+    from ..cli import bundled, graph_path, parse_sets, parse_size
     from ..errors import ParameterError
-    names = args.graph or [g for g in DEFAULT_GRAPHS if (REPO_GRAPHS / f"{g}.yaml").exists()]
+    names = args.graph or [g for g in DEFAULT_GRAPHS if bundled(g).exists()]
     size = parse_size(args.size)
     if args.frames is not None and args.frames < 1:
         raise ParameterError(f"--frames {args.frames}: give at least 1")

@@ -21,7 +21,9 @@ import yaml
 
 from ..errors import ParameterError, did_you_mean
 
-GRAPHS = Path(__file__).resolve().parents[2] / "graphs"
+from ..graphfiles import bundled_dir
+
+GRAPHS = bundled_dir()
 COMBOS = GRAPHS / "combos"
 
 #: cue method → (thesis label, description, default threshold, node block with SRC for the

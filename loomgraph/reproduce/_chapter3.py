@@ -8,12 +8,13 @@ competition model with G layers) and Rind & Bramwell's four-layer network.
 from __future__ import annotations
 
 import functools
-from pathlib import Path
 
 import numpy as np
 from ..figures import figure, png, thesis_note  # noqa: F401 (re-exported to sections)
 
-GRAPHS = Path(__file__).resolve().parents[2] / "graphs"
+from ..graphfiles import bundled_dir
+
+GRAPHS = bundled_dir()
 
 #: thesis label → graph file stem
 MODELS = {"TPM": "tpm", "TCM1": "yue_rind_2006", "TCM2": "fu_2018", "TPM-G": "tpm_g",

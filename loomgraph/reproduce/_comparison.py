@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import functools
-from pathlib import Path
 
 import numpy as np
 from ..figures import figure, png  # noqa: F401 (re-exported to sections)
 
-GRAPHS = Path(__file__).resolve().parents[2] / "graphs"
+from ..graphfiles import bundled_dir
+
+GRAPHS = bundled_dir()
 
 
 @functools.lru_cache(maxsize=None)

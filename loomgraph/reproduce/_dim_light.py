@@ -5,13 +5,14 @@ from __future__ import annotations
 import functools
 import os
 import time
-from pathlib import Path
 
 import numpy as np
 from ..figures import figure, png, thesis_note  # noqa: F401 (re-exported to sections)
 from ._chapter3 import frame_text  # noqa: F401 (re-exported to sections)
 
-GRAPHS = Path(__file__).resolve().parents[2] / "graphs"
+from ..graphfiles import bundled_dir
+
+GRAPHS = bundled_dir()
 THESIS_SIZE = (96, 128)
 QUICK_SIZE = (48, 64)
 FPS = 120.0                     # the thesis' dim-light sequences (τ = 8.33 ms, Tables 5.1, 6.1)
@@ -41,8 +42,8 @@ def size(options) -> tuple[int, int]:
 def photo(name: str) -> np.ndarray:
     """A scikit-image colour photograph as uint8 RGB (read from the installed wheel)."""
     import cv2
-    import skimage.data
-    folder = os.path.dirname(skimage.data.__file__)
+    from ..extras import require
+    folder = os.path.dirname(require("skimage.data", "the photographs of chapters 4-6").__file__)
     path = os.path.join(folder, {"rocket": "rocket.jpg"}.get(name, f"{name}.png"))
     image = cv2.imread(path, cv2.IMREAD_COLOR)
     if image is None:

@@ -23,7 +23,7 @@ COLOURS = ("tab:red", "tab:green", "tab:blue")
 
 def normalised(n: float, mean: float) -> np.ndarray:
     """ψ' = I^n / (I^n + I_m) over I = 0..255 (eq. 4.4), by the layer's function."""
-    from layers.dark_adaptation import normalised_response
+    from loomgraph.layers.dark_adaptation import normalised_response
     return np.array([normalised_response(v, n, mean) for v in INPUT])
 
 

@@ -26,7 +26,7 @@ THESIS_OTHERS = {"CLAHE": 6.160, "HDR": 8.231, "LIME": 4.769, "BIMEF": 5.294, "T
 
 
 def kernel_time(image: np.ndarray, repeat: int) -> float:
-    from layers.dark_adaptation import DarkAdaptation
+    from loomgraph.layers.dark_adaptation import DarkAdaptation
     node = graph("dark_adaptation").nodes["dark_adaptation"]
     constants = DarkAdaptation.constants(node.params, None)
     src = image.astype(np.float32)

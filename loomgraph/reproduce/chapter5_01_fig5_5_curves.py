@@ -21,7 +21,7 @@ MEANS = (1.0, 50.0, 150.0)
 
 
 def stages(n: float, mean: float):
-    from layers.dark_adaptation import normalised_response
+    from loomgraph.layers.dark_adaptation import normalised_response
     power = INPUT ** n
     norm = np.array([normalised_response(v, n, mean) for v in INPUT])
     return power, norm, (norm - norm.min()) / (norm.max() - norm.min())

@@ -38,9 +38,9 @@ def check_texture_name(name: str | None) -> str | None:
 
 
 def _data_dir() -> str:
-    import skimage.data
+    from loomgraph.extras import require
 
-    return os.path.dirname(skimage.data.__file__)
+    return os.path.dirname(require("skimage.data", "a textured stimulus").__file__)
 
 
 @functools.lru_cache(maxsize=None)

@@ -54,10 +54,9 @@ def pending_tasks(sweep: Sweep, store: Store) -> list[dict[str, Any]]:
 
 def _client(scheduler: str | None, workers: int | None):
     """A Dask client and the cluster it owns (None when connecting to a running one)."""
-    try:
-        from dask.distributed import Client, LocalCluster
-    except ImportError:  # pragma: no cover - a pinned dependency
-        raise LoomgraphError("loomgraph sweep needs dask[distributed]: pip install -e .") from None
+    from ..extras import require
+    distributed = require("dask.distributed", "loomgraph sweep")
+    Client, LocalCluster = distributed.Client, distributed.LocalCluster
     if scheduler:
         kwargs = {"scheduler_file": scheduler} if Path(scheduler).is_file() else {"address": scheduler}
         try:

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from layers.alarm import Alarm
+from loomgraph.layers.alarm import Alarm
 
 from .helpers import run
 

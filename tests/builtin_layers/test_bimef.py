@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.bimef import Bimef, bimef_enhance, brightness_transfer, image_entropy
+from loomgraph.layers.bimef import Bimef, bimef_enhance, brightness_transfer, image_entropy
 
 from ._photo import context, dark_photo
 from .helpers import run

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.clahe import Clahe, opencv_clip_limit
+from loomgraph.layers.clahe import Clahe, opencv_clip_limit
 
 from ._photo import context, dark_photo
 from .helpers import run

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from layers.competition import Competition
+from loomgraph.layers.competition import Competition
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.dark_adaptation import DarkAdaptation, DarkAdaptationGrey
+from loomgraph.layers.dark_adaptation import DarkAdaptation, DarkAdaptationGrey
 from loomgraph.layer import Context
 
 from .helpers import run

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.denoise import Denoise
+from loomgraph.layers.denoise import Denoise
 
 from .helpers import run
 

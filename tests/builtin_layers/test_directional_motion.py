@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.directional_motion import DirectionalMotion
+from loomgraph.layers.directional_motion import DirectionalMotion
 from loomgraph.layer import Context
 
 from .helpers import run

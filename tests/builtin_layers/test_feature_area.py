@@ -1,4 +1,4 @@
-from layers.feature_area import FeatureArea, hull_area
+from loomgraph.layers.feature_area import FeatureArea, hull_area
 from loomgraph.layer import Context
 
 from ._zoom import photo, zoom

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.feature_scale import FeatureScale, best_scale
+from loomgraph.layers.feature_scale import FeatureScale, best_scale
 from loomgraph.layer import Context
 
 from ._zoom import photo, zoom

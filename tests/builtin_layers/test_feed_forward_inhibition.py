@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from layers.feed_forward_inhibition import FeedForwardInhibition as FFI
+from loomgraph.layers.feed_forward_inhibition import FeedForwardInhibition as FFI
 
 from .helpers import run
 

@@ -2,7 +2,7 @@ import cv2
 import numpy as np
 from skimage import data
 
-from layers.flow_boundaries import FlowBoundaries, boundary_strengths
+from loomgraph.layers.flow_boundaries import FlowBoundaries, boundary_strengths
 from loomgraph.layer import Context
 
 from .helpers import run

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.frame_mean import FrameMean
+from loomgraph.layers.frame_mean import FrameMean
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.fu_alarm import FuAlarm
+from loomgraph.layers.fu_alarm import FuAlarm
 
 from .helpers import CTX
 

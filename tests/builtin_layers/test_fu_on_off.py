@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.fu_on_off import FuOnOff
+from loomgraph.layers.fu_on_off import FuOnOff
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.fu_summation import FuSummation
+from loomgraph.layers.fu_summation import FuSummation
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.grouping_decay import GroupingDecay
+from loomgraph.layers.grouping_decay import GroupingDecay
 
 from .helpers import run
 

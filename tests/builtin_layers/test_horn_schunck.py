@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.horn_schunck import HornSchunck
+from loomgraph.layers.horn_schunck import HornSchunck
 from loomgraph.layer import Context
 
 from .helpers import run

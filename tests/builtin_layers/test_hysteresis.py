@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from layers.hysteresis import Hysteresis
+from loomgraph.layers.hysteresis import Hysteresis
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.lateral_inhibition import LateralInhibition
+from loomgraph.layers.lateral_inhibition import LateralInhibition
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.lime import Lime, lime_enhance
+from loomgraph.layers.lime import Lime, lime_enhance
 
 from ._photo import context, dark_photo
 from .helpers import run

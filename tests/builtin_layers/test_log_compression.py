@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.log_compression import LogCompression
+from loomgraph.layers.log_compression import LogCompression
 
 from .helpers import run
 

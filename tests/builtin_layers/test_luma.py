@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.luma import Luma
+from loomgraph.layers.luma import Luma
 from loomgraph.layer import Context
 
 from .helpers import run

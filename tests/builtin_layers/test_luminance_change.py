@@ -2,7 +2,7 @@ import math
 
 import numpy as np
 
-from layers.luminance_change import LuminanceChange
+from loomgraph.layers.luminance_change import LuminanceChange
 
 from .helpers import run
 

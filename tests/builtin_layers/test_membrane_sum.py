@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.membrane_sum import MembraneSum
+from loomgraph.layers.membrane_sum import MembraneSum
 
 from .helpers import run
 

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from layers.nmp import NormalisedMembranePotential as NMP
+from loomgraph.layers.nmp import NormalisedMembranePotential as NMP
 
 from .helpers import CTX, run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.of_divergence import CornerDivergence
+from loomgraph.layers.of_divergence import CornerDivergence
 from loomgraph.layer import Context
 
 from ._zoom import photo, zoom

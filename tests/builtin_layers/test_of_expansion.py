@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.of_expansion import FlowExpansionTTC
+from loomgraph.layers.of_expansion import FlowExpansionTTC
 from loomgraph.layer import Context
 
 from .helpers import run

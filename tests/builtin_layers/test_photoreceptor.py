@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.photoreceptor import Photoreceptor
+from loomgraph.layers.photoreceptor import Photoreceptor
 
 from .helpers import CTX, run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.rectification import OnOff
+from loomgraph.layers.rectification import OnOff
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.scale import Scale
+from loomgraph.layers.scale import Scale
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.spatiotemporal_constraint import SpatiotemporalConstraint
+from loomgraph.layers.spatiotemporal_constraint import SpatiotemporalConstraint
 
 from .helpers import run
 

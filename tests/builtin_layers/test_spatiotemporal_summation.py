@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.spatiotemporal_summation import SpatiotemporalSummation
+from loomgraph.layers.spatiotemporal_summation import SpatiotemporalSummation
 
 from .helpers import run
 

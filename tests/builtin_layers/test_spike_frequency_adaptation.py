@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from layers.spike_frequency_adaptation import SpikeFrequencyAdaptation as SFA
+from loomgraph.layers.spike_frequency_adaptation import SpikeFrequencyAdaptation as SFA
 
 from .helpers import CTX, run
 

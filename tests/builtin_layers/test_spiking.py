@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.spiking import Spiking
+from loomgraph.layers.spiking import Spiking
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.summation import Summation
+from loomgraph.layers.summation import Summation
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.switch import SwitchFlag, SwitchFrame, SwitchScalar
+from loomgraph.layers.switch import SwitchFlag, SwitchFrame, SwitchScalar
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.tanaka import Tanaka, gradient_gain, integrate_in_range
+from loomgraph.layers.tanaka import Tanaka, gradient_gain, integrate_in_range
 
 from ._photo import context, dark_photo
 from .helpers import run

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.temporal_differencing import TemporalDifferencing
+from loomgraph.layers.temporal_differencing import TemporalDifferencing
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.temporal_mean import TemporalMean
+from loomgraph.layers.temporal_mean import TemporalMean
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.temporal_summation import TemporalSummation
+from loomgraph.layers.temporal_summation import TemporalSummation
 
 from .helpers import run
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.tonemap import Tonemap
+from loomgraph.layers.tonemap import Tonemap
 
 from ._photo import context, dark_photo
 from .helpers import run

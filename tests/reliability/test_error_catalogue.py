@@ -6,7 +6,7 @@ import importlib
 import pkgutil
 import re
 
-import layers
+import loomgraph.layers as layers
 import loomgraph
 from loomgraph.errors import LoomgraphError
 
