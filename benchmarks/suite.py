@@ -138,6 +138,9 @@ def measure(graph, *, size: tuple[int, int] | None = None, frames: int | None = 
     clip = clip_for(graph, size, n, spec)
     context = graph.context(fps=graph.fps, size=size)
     others = yardsticks_for(graph, context) if yardsticks else {}
+    if log:
+        log(f"  {graph.name} {size[0]}x{size[1]}: warming up (compiling) the graph"
+            + (f" and {', '.join(others)}" if others else ""))
     first = graph.run(clip[:min(n, 3)], fps=graph.fps, size=size, parallel=parallel)
     first_parallel = bool(getattr(first, "parallel", False))
     del first
@@ -152,6 +155,9 @@ def measure(graph, *, size: tuple[int, int] | None = None, frames: int | None = 
         result = graph.run(clip, fps=graph.fps, size=size, parallel=parallel)
         best = min(best, clock() - start)
         del result
+        if log and others:
+            log(f"  {graph.name}: repeat {r + 1}/{repeat}: graph {1e3 * best / n:.3f} ms/frame; "
+                f"timing {', '.join(others)}")
         for name, run in others.items():
             part = clip[:NUMPY_MAX_FRAMES] if name == "numpy" else clip
             clock = time.thread_time if name in SINGLE_THREADED else time.perf_counter
@@ -159,7 +165,7 @@ def measure(graph, *, size: tuple[int, int] | None = None, frames: int | None = 
             run(part)
             best_other[name] = min(best_other[name], (clock() - start) / len(part))
         if log:
-            log(f"  {graph.name}: repeat {r + 1}/{repeat}: {1e3 * best / n:.3f} ms/frame")
+            log(f"  {graph.name}: repeat {r + 1}/{repeat} done: {1e3 * best / n:.3f} ms/frame")
     thesis_ms, note = _thesis(graph, size)
     return Measurement(graph=graph.name, size=size, frames=n, seconds=best,
                        parallel=first_parallel, yardsticks=best_other, thesis_ms=thesis_ms,

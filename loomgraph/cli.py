@@ -1,16 +1,19 @@
 """The ``loomgraph`` command line.
 
 Every user error (a :class:`~loomgraph.errors.LoomgraphError`) is printed as
-one line on stderr and exits with status 2, without a traceback.
+one line on stderr and exits with status 2, without a traceback.  Warnings
+print as one line, ``loomgraph: warning: ...``.  Output cut short by a closed
+pipe (``loomgraph layers | head -1``) ends the command quietly.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
-import time
 from pathlib import Path
 
+from . import __version__, console
 from .errors import LoomgraphError, ParameterError
 
 from .graphfiles import bundled, graph_path  # noqa: F401 (graph_path: used by commands/)
@@ -85,9 +88,12 @@ def cmd_run(args) -> int:
         alarms = live.AlarmLog(source, fps, log_path=log_path)
         _warm_up(graph, source, size, fps, args)
         print(f"{graph.name}: reading {source.name} as it comes (Ctrl-C to stop)", flush=True)
+    bar = not streaming and not args.quiet and console.progress_wanted()
+    console.detail(f"{graph.name}: {graph.file}, {len(graph.nodes)} nodes, mode {args.mode}, "
+                   f"{'native size' if size is None else f'{size[0]}x{size[1]}'} at {fps:g} fps")
     result = graph.run(source, fps=fps, size=size, probes=args.probe, mode=args.mode,
-                       progress=not streaming and not args.quiet and sys.stderr.isatty(),
-                       chunk=1 if streaming else 256, on_chunk=alarms, stop_on_interrupt=True)
+                       progress=bar, chunk=1 if streaming else (progress_chunk(size) if bar else 256),
+                       on_chunk=alarms, stop_on_interrupt=True)
     files = write_result(result, out, plot=not args.no_plot)
     if alarms is not None:
         files["latency"] = out / "latency.csv"
@@ -109,6 +115,14 @@ def cmd_run(args) -> int:
     return 0
 
 
+def progress_chunk(size) -> int:
+    """Frames per executor call under a progress bar: 1, so that the bar moves every frame;
+    on frames large enough for the parallel loops, a few (they share a chunk's frames)."""
+    from .compiler import PARALLEL_MIN_PIXELS
+    from .runtime import MIN_BLOCK
+    return MIN_BLOCK if size and size[0] * size[1] >= PARALLEL_MIN_PIXELS else 1
+
+
 def _warm_up(graph, source, size, fps, args) -> None:
     """Bind and load the compiled loop before the first live frame arrives."""
     import numpy as np
@@ -122,6 +136,7 @@ def _warm_up(graph, source, size, fps, args) -> None:
 
 
 def cmd_demo(args) -> int:
+    """Run TPM on the built-in looming disk and write its plot and results to --out."""
     from . import load
     from .output import write_result
     graph = load(bundled("tpm"))
@@ -136,15 +151,33 @@ def cmd_demo(args) -> int:
 
 
 def cmd_validate(args) -> int:
+    """Check graph files; print every error of each (up to a cap), sorted by line."""
     from . import load
+    from .graph import _build
+    from .registry import default_registry
+    from .validation import MAX_ERRORS, validate_file
+    from .variants import load_document
+    registry = default_registry()
+    failed = 0
     for text in args.graph:
-        g = load(graph_path(text))
+        path = graph_path(text)
+        errors = validate_file(path, lambda doc: load_document(doc, registry, _build))
+        if errors:
+            failed += 1
+            for err in errors:
+                print(f"loomgraph: error: {err}", file=sys.stderr)
+            more = " (the first " + str(MAX_ERRORS) + ")" if len(errors) >= MAX_ERRORS else ""
+            print(f"{path}: {len(errors)} error{'s' if len(errors) != 1 else ''}{more}",
+                  file=sys.stderr)
+            continue
+        g = load(path)
         print(f"ok: {g.file}: graph {g.name!r}, {len(g.nodes)} nodes, "
               f"{sum(1 for e in g.edges if e.delay)} delay edges, outputs {', '.join(g.outputs)}")
-    return 0
+    return 2 if failed else 0
 
 
 def cmd_schedule(args) -> int:
+    """Print the resolved execution order, the delay edges and the ring buffers."""
     from . import load
     from .scheduler import describe_schedule
     g = load(graph_path(args.graph), overrides=parse_sets(args.set))
@@ -153,17 +186,28 @@ def cmd_schedule(args) -> int:
 
 
 def cmd_layers(args) -> int:
+    """List the registered layer types, or describe one."""
     from .layerdoc import describe_layer, list_layers
     print(describe_layer(args.name) if args.name else list_layers())
     return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="loomgraph", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="loomgraph", description="Dataflow graphs of bio-inspired vision layers (LGMD1 "
+        "looming detection, dim-light vision). 'loomgraph COMMAND --help' describes a command.")
+    p.add_argument("--version", action="version", version=f"loomgraph {__version__}")
+    talk = p.add_mutually_exclusive_group()
+    talk.add_argument("-q", "--quiet", action="store_const", dest="verbosity",
+                      const=console.QUIET, help="no progress bars, no warnings")
+    talk.add_argument("-v", "--verbose", action="store_const", dest="verbosity",
+                      const=console.VERBOSE, help="detail lines; warnings name their source")
+    p.set_defaults(verbosity=console.NORMAL)
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    r = sub.add_parser("run", help="run a graph on a video, image folder, array or stimulus")
-    r.add_argument("graph", help="graph file (or a name in graphs/, e.g. tpm)")
+    r = sub.add_parser("run", help="run a graph on a video, image folder, array or stimulus",
+                       description=cmd_run.__doc__.split("\n\n")[0].replace("\n", " "))
+    r.add_argument("graph", help="graph file (or a bundled graph's name, e.g. tpm)")
     r.add_argument("input", help="video, image folder, .npy/.npz, stimulus:NAME[:k=v,...], "
                    "camera:N, /dev/videoN or a stream URL")
     r.add_argument("--fps", type=float, help="frame rate (default: the video's, else the graph's)")
@@ -176,7 +220,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--mode", choices=["compiled", "interpreted", "python"], default="compiled",
                    help="executor: one compiled loop (default), or node by node for debugging")
     r.add_argument("--no-plot", action="store_true", help="do not write nmp.png")
-    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     r.add_argument("--realtime", action="store_true",
                    help="release the frames at the input's frame rate, as a camera would")
     r.add_argument("--live", action="store_true",
@@ -184,23 +228,29 @@ def build_parser() -> argparse.ArgumentParser:
                         "camera:N, /dev/videoN and stream URLs)")
     r.set_defaults(func=cmd_run)
 
-    d = sub.add_parser("demo", help="run TPM on a built-in looming stimulus and plot it")
+    d = sub.add_parser("demo", help="run TPM on a built-in looming stimulus and plot it",
+                       description=cmd_demo.__doc__)
     d.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
     d.set_defaults(func=cmd_demo)
 
-    v = sub.add_parser("validate", help="check graph files")
-    v.add_argument("graph", nargs="+")
+    v = sub.add_parser("validate", help="check graph files", description=cmd_validate.__doc__)
+    v.add_argument("graph", nargs="+", help="graph files (or names of bundled graphs, e.g. tpm)")
     v.set_defaults(func=cmd_validate)
 
-    s = sub.add_parser("schedule", help="print the resolved order, delays and ring buffers")
-    s.add_argument("graph")
-    s.add_argument("--fps", type=float)
-    s.add_argument("--size")
-    s.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE")
+    s = sub.add_parser("schedule", help="print the resolved order, delays and ring buffers",
+                       description=cmd_schedule.__doc__)
+    s.add_argument("graph", help="graph file (or a bundled graph's name, e.g. tpm)")
+    s.add_argument("--fps", type=float, help="frame rate (default: the graph's)")
+    s.add_argument("--size", help="frame size HxW (default: the graph's)")
+    s.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                   help="override a parameter (repeatable)")
     s.set_defaults(func=cmd_schedule)
 
-    lay = sub.add_parser("layers", help="list the registered layer types, or describe one")
-    lay.add_argument("name", nargs="?")
+    lay = sub.add_parser("layers", help="list the registered layer types, or describe one",
+                         description="List the registered layer types (built-in and plugins) "
+                                     "with their equations, or describe one: ports, parameters, "
+                                     "units and the thesis equation.")
+    lay.add_argument("name", nargs="?", help="a layer type to describe (default: list them all)")
     lay.set_defaults(func=cmd_layers)
 
     from .commands import register_all
@@ -211,14 +261,23 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    console.configure(args.verbosity)
     try:
-        return args.func(args)
+        status = args.func(args)
+        sys.stdout.flush()       # inside the try: a closed pipe shows here, not at exit
+        return status
     except LoomgraphError as exc:
         print(f"loomgraph: error: {exc}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         print("loomgraph: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader of our output went away (`loomgraph layers | head -1`): stop quietly;
+        # stdout goes to /dev/null so that flushing it at exit does not fail again
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

@@ -109,10 +109,49 @@ class Graph:
         raise ParameterError(f"probe {name!r}: node {node_name!r} ({node.layer.name}) has no port "
                              f"{port!r}{did_you_mean(port, ports)}")
 
-    def run(self, frames, fps: float | None = None, **kwargs):
-        """Run on frames; see :func:`loomgraph.runtime.run` for the options."""
+    def run(self, frames, fps: float | None = None, *, size: tuple[int, int] | None = None,
+            probes: Iterable[str] = (), params: Mapping[str, Any] | None = None,
+            mode: str = "compiled", chunk: int = 256, progress: bool = False,
+            total: int | None = None, source: str | None = None, on_chunk=None,
+            fuse: bool = True, parallel: bool | None = None, stop_on_interrupt: bool = False):
+        """Run on ``frames`` and return a :class:`~loomgraph.result.Result`.
+
+        - ``frames``: an array (T, H, W) or (T, H, W, 3), any iterable of frames (read in
+          chunks), or a :func:`loomgraph.media.open_source` source;
+        - ``fps``: the frame rate (default: the source's, else the graph's);
+        - ``size``: the processing size (H, W) (default: the graph's);
+        - ``probes``: ``"node.port"`` names to record every frame (``Result.probes``);
+        - ``params``: parameter overrides ``{"node.param": value}``;
+        - ``mode``: ``"compiled"`` (one Numba loop), ``"interpreted"`` (node by node) or
+          ``"python"`` (the kernels' Python source, for breakpoints);
+        - ``chunk``: frames per executor call; ``progress``: a tqdm bar (``total`` frames);
+        - ``source``: the input's name in the result; ``on_chunk(records, t0)``: called
+          after each chunk; ``fuse``/``parallel``: fused row loops, several cores (None:
+          when it pays); ``stop_on_interrupt``: Ctrl-C returns the result so far.
+
+        See :func:`loomgraph.runtime.run` for the details."""
         from .runtime import run
-        return run(self, frames, fps=fps, **kwargs)
+        return run(self, frames, fps=fps, size=size, probes=probes, params=params, mode=mode,
+                   chunk=chunk, progress=progress, total=total, source=source,
+                   on_chunk=on_chunk, fuse=fuse, parallel=parallel,
+                   stop_on_interrupt=stop_on_interrupt)
+
+    def draw(self, path: str | Path | None = None):
+        """A picture of the graph (nodes in schedule order, ports, delay edges dashed);
+        saved to ``path`` (.svg, .png or .pdf) if given.  Notebooks show it inline."""
+        from .plotting.graph import Drawing, draw_graph
+        drawing = Drawing(self.name, draw_graph(self))
+        if path is not None:
+            drawing.save(path)
+        return drawing
+
+    def __repr__(self) -> str:
+        from .notebook import graph_repr
+        return graph_repr(self)
+
+    def _repr_html_(self) -> str:
+        from .notebook import graph_html
+        return graph_html(self)
 
 
 # --------------------------------------------------------------------------- loading
@@ -121,13 +160,15 @@ def load(path: str | Path, *, registry: Registry | None = None,
          overrides: Mapping[str, Any] | None = None) -> Graph:
     """Load and validate a graph file: a path, or a bundled graph's name (``"tpm"``)."""
     from .graphfiles import graph_path
-    graph = _build(read_yaml(graph_path(path)), registry or default_registry())
+    from .variants import load_document
+    graph = load_document(read_yaml(graph_path(path)), registry or default_registry(), _build)
     return _apply_overrides(graph, overrides) if overrides else graph
 
 
 def loads(text: str, *, file: str = "<string>", registry: Registry | None = None) -> Graph:
-    """Load a graph from YAML text."""
-    return _build(parse_yaml(text, file), registry or default_registry())
+    """Load a graph from YAML text (a variant's relative ``base:`` is found from ``file``)."""
+    from .variants import load_document
+    return load_document(parse_yaml(text, file), registry or default_registry(), _build)
 
 
 def _schema_choices(loc: Loc) -> list[str]:

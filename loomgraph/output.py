@@ -11,7 +11,7 @@ the run is interrupted.
   scalar output (flags as 0/1, NaN as an empty field);
 * ``outputs.npz`` — the frame-valued outputs (one array per output), if any;
 * ``probes.npz`` — the probed ports, keyed ``"node.port"``, if any;
-* ``nmp.png`` — a plot of the scalar outputs (see :mod:`loomgraph.plot`);
+* ``nmp.png`` — a plot of the scalar outputs (see :mod:`loomgraph.plotting.run`);
 * ``result.json`` — the summary and the per-frame scalar outputs.
 
 ``result.json`` is written last, so its presence means the other files of that
@@ -164,7 +164,7 @@ def write_result(result: Result, out_dir: str | os.PathLike, *, plot: bool = Tru
             _remove_stale(path)
 
     if plot:
-        from loomgraph.plot import plot_result
+        from loomgraph.plotting.run import plot_result
 
         written["plot"] = out / PLOT_PNG
         atomic_write_bytes(written["plot"], plot_result(result))

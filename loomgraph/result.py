@@ -35,3 +35,34 @@ class Result:
     def frame_outputs(self) -> dict[str, np.ndarray]:
         """The outputs with one array per frame."""
         return {k: v for k, v in self.outputs.items() if v.ndim > 1}
+
+    def to_records(self) -> list[dict[str, object]]:
+        """Tidy per-frame rows: ``frame``, ``time_s`` and every scalar output and probe."""
+        columns = {**self.scalar_outputs(),
+                   **{k: v for k, v in self.probes.items() if v.ndim == 1}}
+        rows = []
+        for t in range(self.frames):
+            row: dict[str, object] = {"frame": t, "time_s": t / self.fps if self.fps else None}
+            for name, values in columns.items():
+                value = values[t]
+                row[name] = bool(value) if values.dtype == bool else value.item()
+            rows.append(row)
+        return rows
+
+    def to_dataframe(self):
+        """:meth:`to_records` as a pandas DataFrame indexed by frame (needs pandas)."""
+        try:
+            import pandas
+        except ImportError:
+            from .errors import LoomgraphError
+            raise LoomgraphError("Result.to_dataframe needs pandas (pip install pandas); "
+                                 "Result.to_records() gives the same rows without it") from None
+        return pandas.DataFrame.from_records(self.to_records(), index="frame")
+
+    def __repr__(self) -> str:
+        from .notebook import result_repr
+        return result_repr(self)
+
+    def _repr_html_(self) -> str:
+        from .notebook import result_html
+        return result_html(self)

@@ -11,6 +11,7 @@ with a key path, can name the line.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -53,6 +54,14 @@ def format_loc(loc: Loc) -> str:
         else:
             out += ("." if out else "") + str(part)
     return out
+
+
+def parse_loc(key: str | None) -> Loc:
+    """The inverse of :func:`format_loc`: 'nodes.a.inputs.x' → ('nodes', 'a', 'inputs', 'x')."""
+    out: list[Any] = []
+    for part in re.findall(r"[^.\[\]]+|\[\d+\]", key or ""):
+        out.append(int(part[1:-1]) if part.startswith("[") else part)
+    return tuple(out)
 
 
 MAX_VALUES = 1_000_000   # aliases can expand a small file exponentially ("billion laughs")
@@ -123,3 +132,43 @@ def read_yaml(path: str | Path) -> Document:
     except UnicodeDecodeError as exc:
         raise GraphFileError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", file=str(path)) from None
     return parse_yaml(text, str(path))
+
+
+class _Dumper(yaml.SafeDumper):
+    """Writes strings without quotes where this module reads them back unchanged.
+
+    Every scalar is read as the string written (only ``null``/``~`` are special), so
+    ``0.5`` and ``off`` need no quotes; PyYAML's default resolver would quote them."""
+
+    yaml_implicit_resolvers: dict = {}
+
+
+_Dumper.add_implicit_resolver("tag:yaml.org,2002:null", re.compile(r"^(?:~|null|Null|NULL|)$"),
+                              list("~nN") + [""])
+
+
+def _represent_dict(dumper: yaml.SafeDumper, data: dict):
+    leaves = all(not isinstance(v, (dict, list)) for v in data.values())
+    return dumper.represent_mapping("tag:yaml.org,2002:map", data.items(),
+                                    flow_style=bool(data) and leaves and len(data) <= 6)
+
+
+def _represent_list(dumper: yaml.SafeDumper, data: list):
+    leaves = all(not isinstance(v, (dict, list)) for v in data)
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=leaves)
+
+
+def _represent_number(dumper: yaml.SafeDumper, data):
+    text = str(data).lower() if isinstance(data, bool) else repr(data)
+    return dumper.represent_scalar("tag:yaml.org,2002:str", text)
+
+
+_Dumper.add_representer(dict, _represent_dict)
+for _type in (bool, int, float):
+    _Dumper.add_representer(_type, _represent_number)
+_Dumper.add_representer(list, _represent_list)
+
+
+def dump_yaml(data: Any) -> str:
+    """YAML text that :func:`parse_yaml` reads back as ``data`` (small mappings on one line)."""
+    return yaml.dump(data, Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100)

@@ -6,7 +6,7 @@ import pytest
 from PIL import Image
 
 from loomgraph.cli import main
-from loomgraph.render import colourise, load_probes, pick_frames
+from loomgraph.plotting.probes import colourise, load_probes, pick_frames
 
 PROBES = ["on_off.on", "on_off.off", "denoise_off.d", "competition.mp"]
 

@@ -3,14 +3,15 @@ and the thesis."""
 
 from __future__ import annotations
 
-import sys
-
 DEFAULT_GRAPHS = ("tpm", "dim_light_lgmd", "dlmce", "dark_adaptation")
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
-        "bench", help="frames/s of graphs, side by side with numpy, hand-fused Numba and the thesis")
+        "bench", help="frames/s of graphs, side by side with numpy, hand-fused Numba and the thesis",
+        description="Time graphs on a clip, side by side with the same model written without "
+                    "the framework (plain numpy, hand-fused Numba, OpenCV) and the thesis' MATLAB "
+                    "figures. Progress goes to stderr (-q hides it), the table to stdout.")
     p.add_argument("graph", nargs="*", help=f"graph files or names (default: {' '.join(DEFAULT_GRAPHS)}"
                    " where present)")
     p.add_argument("--size", help="frame size HxW (default: the graph's; 3000x4000 for "
@@ -34,7 +35,7 @@ def run(args) -> int:
 
     from loomgraph.benchmarks import suite
 
-    from .. import load
+    from .. import console, load
     from ..cli import bundled, graph_path, parse_sets, parse_size
     from ..errors import ParameterError
     names = args.graph or [g for g in DEFAULT_GRAPHS if bundled(g).exists()]
@@ -44,13 +45,13 @@ def run(args) -> int:
     if args.repeat < 1:
         raise ParameterError(f"--repeat {args.repeat}: give at least 1")
     cores = 1 if args.serial else numba.config.NUMBA_NUM_THREADS
-    log = (lambda text: print(text, file=sys.stderr)) if sys.stderr.isatty() else None
     results = []
-    for name in names:
+    for i, name in enumerate(names):
+        console.info(f"bench: {name} ({i + 1} of {len(names)}, {args.repeat} timed runs each)")
         graph = load(graph_path(name), overrides=parse_sets(args.set))
         results.append(suite.measure(graph, size=size, frames=args.frames, spec=args.input,
                                      repeat=args.repeat, parallel=False if args.serial else None,
-                                     yardsticks=not args.no_yardsticks, log=log))
+                                     yardsticks=not args.no_yardsticks, log=console.info))
     print(f"machine: {suite.machine()}; numba threads: {cores}")
     print(suite.table(results, cores, markdown=args.markdown))
     print("×numpy, ×other: their time / the graph's (> 1: the graph is faster); graph/fused: the "

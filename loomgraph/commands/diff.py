@@ -4,9 +4,12 @@ from __future__ import annotations
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("diff", help="print the graph edits that turn one model into another")
-    p.add_argument("a", help="graph file (or a name in graphs/)")
-    p.add_argument("b", help="graph file (or a name in graphs/)")
+    p = subparsers.add_parser(
+        "diff", help="print the graph edits that turn one model into another",
+        description="Print, as a YAML list of edits (the vocabulary of sweeps and variant "
+                    "graphs), what turns model A into model B. Exit status 1 if they differ.")
+    p.add_argument("a", help="graph file (or a bundled graph's name, e.g. tpm)")
+    p.add_argument("b", help="graph file (or a bundled graph's name)")
     p.set_defaults(func=run)
 
 

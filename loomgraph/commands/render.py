@@ -23,7 +23,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from ..render import render
+    from ..plotting.probes import render
     path = render(args.dir, args.out, fmt=args.format, select=args.probe, frames=args.frame,
                   count=args.columns, fps=args.fps, scale=args.scale)
     print(f"wrote {path}")

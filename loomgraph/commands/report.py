@@ -4,7 +4,10 @@ from __future__ import annotations
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("report", help="write a self-contained HTML report of a sweep folder")
+    p = subparsers.add_parser(
+        "report", help="write a self-contained HTML report of a sweep folder",
+        description="Write one HTML file (figures inlined) with the tables, curves and probe "
+                    "thumbnails of a sweep's results folder.")
     p.add_argument("folder", help="the --out folder of `loomgraph sweep`")
     p.add_argument("--out", help="the HTML file (default: FOLDER/report.html)")
     p.set_defaults(func=run)

@@ -8,7 +8,10 @@ from pathlib import Path
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("sweep", help="run a sweep (graph edits × parameters × datasets) on Dask")
+    p = subparsers.add_parser(
+        "sweep", help="run a sweep (graph edits × parameters × datasets) on Dask",
+        description="Run every task of a sweep file (models as graph edits × parameter points × "
+                    "datasets) on a Dask cluster, resumably: finished tasks are kept in --out.")
     p.add_argument("sweep", help="sweep file (YAML)")
     p.add_argument("--out", help="results folder (default: out/sweeps/NAME)")
     p.add_argument("--scheduler", metavar="ADDRESS",

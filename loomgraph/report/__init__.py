@@ -28,7 +28,7 @@ from typing import Any
 from ..output import atomic_write_text
 from ..sweep.storage import Store
 from ..sweep.tables import ALL, collect, summary
-from . import figures
+from ..plotting import report as figures
 from .html import esc, figure, fmt, page, png_b64, table
 
 RATE_METRICS = ("d_r", "f_a", "accuracy", "balanced_accuracy")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-from ..figures import figure, png  # noqa: F401 (re-exported to sections)
+from ..plotting.canvas import figure, png  # noqa: F401 (re-exported to sections)
 
 from ..graphfiles import bundled_dir
 

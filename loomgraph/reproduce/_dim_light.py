@@ -7,7 +7,7 @@ import os
 import time
 
 import numpy as np
-from ..figures import figure, png, thesis_note  # noqa: F401 (re-exported to sections)
+from ..plotting.canvas import figure, png, thesis_note  # noqa: F401 (re-exported to sections)
 from ._chapter3 import frame_text  # noqa: F401 (re-exported to sections)
 
 from ..graphfiles import bundled_dir

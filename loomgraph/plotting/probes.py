@@ -24,7 +24,7 @@ from typing import Iterable, Iterator, Sequence
 
 import numpy as np
 
-from .errors import InputError, ParameterError
+from ..errors import InputError, ParameterError
 
 FORMATS = ("png", "gif", "mp4")
 
@@ -267,7 +267,7 @@ def render(path: str | Path, out: str | Path | None = None, *, fmt: str | None =
            select: Sequence[str] = (), frames: Sequence[int] = (), count: int = 8,
            fps: float = 10.0, scale: int = 2) -> Path:
     """Render a run folder's probes to ``out`` (format from ``fmt`` or its suffix)."""
-    from .output import atomic_write_bytes
+    from ..output import atomic_write_bytes
     if fmt is None:
         fmt = Path(out).suffix.lower().lstrip(".") if out else "png"
     if fmt not in FORMATS:

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from typing import Any, Sequence
 
-from ..figures import figure, png
+from .canvas import figure, png
 
 MAX_CURVES = 12          # per panel: more curves stop being readable
 MAX_BARS = 40

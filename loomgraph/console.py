@@ -1,0 +1,50 @@
+"""What the command line prints besides its results: progress, warnings, detail.
+
+``-q/--quiet`` drops progress bars and warnings; ``-v/--verbose`` adds detail lines and
+names the code that raised each warning.  Every warning prints as one line,
+``loomgraph: warning: ...``, on stderr.
+"""
+
+from __future__ import annotations
+
+import sys
+import warnings
+
+QUIET, NORMAL, VERBOSE = -1, 0, 1
+level = NORMAL
+
+
+def configure(verbosity: int) -> None:
+    """Set the verbosity (QUIET, NORMAL or VERBOSE) and route warnings through :func:`warn_line`."""
+    global level
+    level = verbosity
+    warnings.showwarning = _show_warning
+    if verbosity <= QUIET:
+        warnings.simplefilter("ignore")
+
+
+def warn_line(message: str, where: str | None = None) -> str:
+    """The one-line form of a warning."""
+    text = " ".join(str(message).split())
+    return f"loomgraph: warning: {text}" + (f" ({where})" if where and level >= VERBOSE else "")
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    print(warn_line(message, f"{filename}:{lineno}"), file=file or sys.stderr)
+
+
+def progress_wanted(stream=None) -> bool:
+    """Show a progress bar: on a terminal, unless quiet."""
+    return level > QUIET and (stream or sys.stderr).isatty()
+
+
+def detail(text: str) -> None:
+    """A line printed with ``-v`` only (on stderr)."""
+    if level >= VERBOSE:
+        print(text, file=sys.stderr, flush=True)
+
+
+def info(text: str) -> None:
+    """A status line on stderr, dropped with ``-q``."""
+    if level > QUIET:
+        print(text, file=sys.stderr, flush=True)

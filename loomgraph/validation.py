@@ -1,0 +1,106 @@
+"""``loomgraph validate``: every error of a graph file (up to a cap), sorted by line.
+
+The loader stops at the first error.  To find the next one, the faulty entry is taken out
+of a copy of the document (a parameter, an input edge, a node, an output, a top-level key)
+and the file is loaded again.  Errors that only follow from an entry taken out — a
+consumer of a removed node, an input left unconnected by a removed edge — are not
+reported; the node they are in is taken out silently as well.  So each reported error is
+one the user has to fix, and fixing them all leaves the file valid (or reveals errors the
+earlier ones hid, such as a cycle among nodes that did not load).
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+
+from .errors import GraphFileError
+from .yamlfile import Document, parse_loc, read_yaml
+
+MAX_ERRORS = 20
+_SILENT_REPAIRS = 200    # removals that report nothing, at most this many per file
+
+
+class _Repair:
+    def __init__(self, data):
+        self.data = data
+        self.removed_nodes: set[str] = set()
+        self.cut: set[tuple[str, str]] = set()   # (node, input port) edges taken out
+
+    def nodes(self) -> dict:
+        nodes = self.data.get("nodes") if isinstance(self.data, dict) else None
+        return nodes if isinstance(nodes, dict) else {}
+
+    def remove_node(self, name: str) -> bool:
+        if name not in self.nodes():
+            return False
+        del self.nodes()[name]
+        self.removed_nodes.add(name)
+        return True
+
+    def follows(self, err: GraphFileError) -> bool:
+        """Whether ``err`` only follows from an entry already taken out."""
+        msg = err.bare_message
+        named = re.search(r"no node or graph input named '([^']+)'", msg)
+        if named and named.group(1) in self.removed_nodes:
+            return True
+        loc = parse_loc(err.key)
+        if len(loc) == 3 and loc[0] == "nodes" and loc[2] == "inputs" and "not connected" in msg:
+            return any(node == loc[1] and f"input {port!r}" in msg for node, port in self.cut)
+        return False
+
+    def take_out(self, loc: tuple) -> bool:
+        """Take the faulty entry at ``loc`` out of the document; False if nothing can go."""
+        data = self.data
+        if not isinstance(data, dict) or not loc:
+            return False
+        head = loc[0]
+        if head == "nodes" and len(loc) >= 2:
+            name, node = loc[1], self.nodes().get(loc[1])
+            if len(loc) >= 4 and isinstance(node, dict) and loc[2] in ("params", "inputs") \
+                    and isinstance(node.get(loc[2]), dict) and loc[3] in node[loc[2]]:
+                del node[loc[2]][loc[3]]
+                if loc[2] == "inputs":
+                    self.cut.add((name, loc[3]))
+                return True
+            return self.remove_node(name)
+        if head in ("outputs", "params") and len(loc) >= 2 and isinstance(data.get(head), dict) \
+                and loc[1] in data[head]:
+            del data[head][loc[1]]
+            return True
+        if head in ("probes",) and head in data:
+            del data[head]
+            return True
+        if len(loc) == 1 and head not in ("loomgraph", "name", "inputs", "nodes", "base") \
+                and head in data:
+            del data[head]
+            return True
+        return False
+
+
+def collect_errors(doc: Document, build, max_errors: int = MAX_ERRORS) -> list[GraphFileError]:
+    """Every error of ``doc`` (up to ``max_errors``), by line; ``build(doc)`` loads one document."""
+    repair = _Repair(copy.deepcopy(doc.data))
+    found: list[GraphFileError] = []
+    silent = 0
+    while len(found) < max_errors and silent < _SILENT_REPAIRS:
+        try:
+            build(Document(data=repair.data, file=doc.file, lines=doc.lines))
+            break
+        except GraphFileError as err:
+            loc = parse_loc(err.key)
+            if repair.follows(err):
+                silent += 1
+                node = loc[1] if len(loc) >= 2 and loc[0] == "nodes" else None
+                if node is None or not repair.remove_node(node):
+                    break
+                continue
+            found.append(err)
+            if not repair.take_out(loc):
+                break
+    return sorted(found, key=lambda e: (e.line is None, e.line or 0))
+
+
+def validate_file(path, build) -> list[GraphFileError]:
+    """The errors of the graph file ``path``; ``build(doc)`` loads a document."""
+    return collect_errors(read_yaml(path), build)
