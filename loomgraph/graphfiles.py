@@ -34,9 +34,10 @@ def names() -> list[str]:
 def graph_path(text: str | Path) -> Path:
     """A graph file path; a bare name like ``tpm`` means the bundled ``tpm.yaml``.
 
-    A path that exists, or that ends in ``.yaml``/``.yml``, is taken as written."""
+    A file that exists, or a path that ends in ``.yaml``/``.yml``, is taken as written (a
+    folder named ``tpm``, such as a run's output folder, does not hide the graph)."""
     path = Path(text)
-    if path.exists() or path.suffix in SUFFIXES:
+    if path.is_file() or path.suffix in SUFFIXES:
         return path
     candidate = bundled(str(text))
     return candidate if candidate.exists() else path

@@ -104,17 +104,19 @@ def _scale_of(stack: np.ndarray) -> tuple[bool, float]:
     return signed, magnitude if magnitude > 0 else 1.0
 
 
-def colourise(stack: np.ndarray) -> np.ndarray:
-    """(T, H, W) values → (T, H, W, 3) uint8 RGB with one scale for the whole stack."""
+def colour_scale(stack: np.ndarray):
+    """The colour map and value range of a whole probe: (cmap, low, high)."""
     from matplotlib import colormaps
     signed, magnitude = _scale_of(stack)
     if signed:
-        unit = np.clip(0.5 + 0.5 * stack / magnitude, 0, 1)
-        cmap = colormaps["RdBu_r"]
-    else:
-        unit = np.clip(stack / magnitude, 0, 1)
-        cmap = colormaps["magma"]
-    unit = np.nan_to_num(unit, nan=0.0)
+        return colormaps["RdBu_r"], -magnitude, magnitude
+    return colormaps["magma"], 0.0, magnitude
+
+
+def colourise(stack: np.ndarray) -> np.ndarray:
+    """(T, H, W) values → (T, H, W, 3) uint8 RGB with one scale for the whole stack."""
+    cmap, low, high = colour_scale(stack)
+    unit = np.nan_to_num(np.clip((stack - low) / (high - low), 0, 1), nan=0.0)
     lut = (cmap(np.linspace(0, 1, 256))[:, :3] * 255).astype(np.uint8)
     return lut[(unit * 255).astype(np.uint8)]
 
@@ -131,6 +133,13 @@ def pick_frames(length: int, count: int) -> list[int]:
 
 def render_strip(probes: Probes, frames: Sequence[int] | None = None, count: int = 8) -> bytes:
     """A PNG: rows = frame probes, columns = frames; scalar probes as curves beneath."""
+    buf = io.BytesIO()
+    strip_figure(probes, frames, count).savefig(buf, format="png")
+    return buf.getvalue()
+
+
+def strip_figure(probes: Probes, frames: Sequence[int] | None = None, count: int = 8):
+    """The matplotlib figure of :func:`render_strip`; each frame probe has a colour bar."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -149,9 +158,11 @@ def render_strip(probes: Probes, frames: Sequence[int] | None = None, count: int
                  dpi=100, layout="constrained")
     FigureCanvasAgg(fig)
     heights = [aspect] * len(rows) + ([1.3] if probes.scalars else [])
-    grid = fig.add_gridspec(n_rows, n_cols, height_ratios=heights)
+    grid = fig.add_gridspec(n_rows, n_cols + 1, height_ratios=heights,
+                            width_ratios=[1] * n_cols + [0.08])
     for r, name in enumerate(rows):
         rgb = colourise(probes.frames[name])
+        _colour_bar(fig, fig.add_subplot(grid[r, n_cols]), probes.frames[name], name)
         for c, t in enumerate(chosen):
             ax = fig.add_subplot(grid[r, c])
             ax.imshow(rgb[t] if t < len(rgb) else np.zeros_like(rgb[0]), interpolation="nearest")
@@ -162,17 +173,26 @@ def render_strip(probes: Probes, frames: Sequence[int] | None = None, count: int
             if c == 0:
                 ax.set_ylabel(name, fontsize=8, rotation=0, ha="right", va="center")
     if probes.scalars:
-        ax = fig.add_subplot(grid[-1, :])
+        ax = fig.add_subplot(grid[-1, :n_cols])
         for name, values in probes.scalars.items():
             ax.plot(np.arange(len(values)), values, lw=1.1, label=name)
         for t in chosen:
             ax.axvline(t, color="0.8", lw=0.6, zorder=0)
         ax.set_xlabel("frame")
+        ax.set_ylabel("value (a.u.)", fontsize=8)
         ax.legend(fontsize=7, loc="upper left")
     fig.suptitle(_title(probes), fontsize=9)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    return buf.getvalue()
+    return fig
+
+
+def _colour_bar(fig, ax, stack: np.ndarray, name: str) -> None:
+    """The colour bar of one probe row: its map and range over the whole clip."""
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+    cmap, low, high = colour_scale(stack)
+    bar = fig.colorbar(ScalarMappable(Normalize(low, high), cmap), cax=ax)
+    bar.set_label(f"{name} (a.u.)", fontsize=6)
+    bar.ax.tick_params(labelsize=6)
 
 
 def _title(probes: Probes) -> str:
