@@ -124,10 +124,12 @@ class Graph:
         - ``params``: parameter overrides ``{"node.param": value}``;
         - ``mode``: ``"compiled"`` (one Numba loop), ``"interpreted"`` (node by node) or
           ``"python"`` (the kernels' Python source, for breakpoints);
-        - ``chunk``: frames per executor call; ``progress``: a tqdm bar (``total`` frames);
-        - ``source``: the input's name in the result; ``on_chunk(records, t0)``: called
-          after each chunk; ``fuse``/``parallel``: fused row loops, several cores (None:
-          when it pays); ``stop_on_interrupt``: Ctrl-C returns the result so far.
+        - ``chunk``: frames per executor call;
+        - ``progress``: a tqdm bar, of ``total`` frames (default: the source's length);
+        - ``source``: the input's name in the result;
+        - ``on_chunk``: ``on_chunk(records, t0)`` is called after each chunk (live alarms);
+        - ``fuse``: use the layers' row forms; ``parallel``: several cores (None: when it pays);
+        - ``stop_on_interrupt``: the first Ctrl-C returns the result so far.
 
         See :func:`loomgraph.runtime.run` for the details."""
         from .runtime import run
