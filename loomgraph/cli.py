@@ -166,9 +166,9 @@ def cmd_validate(args) -> int:
             failed += 1
             for err in errors:
                 print(f"loomgraph: error: {err}", file=sys.stderr)
-            more = " (the first " + str(MAX_ERRORS) + ")" if len(errors) >= MAX_ERRORS else ""
-            print(f"{path}: {len(errors)} error{'s' if len(errors) != 1 else ''}{more}",
-                  file=sys.stderr)
+            if len(errors) > 1:
+                more = f" (the first {MAX_ERRORS})" if len(errors) >= MAX_ERRORS else ""
+                print(f"{path}: {len(errors)} errors{more}", file=sys.stderr)
             continue
         g = load(path)
         print(f"ok: {g.file}: graph {g.name!r}, {len(g.nodes)} nodes, "

@@ -69,7 +69,7 @@ def load_probes(path: str | Path, select: Sequence[str] = ()) -> Probes:
     if select:
         missing = [s for s in select if s not in arrays]
         if missing:
-            from .errors import did_you_mean
+            from ..errors import did_you_mean
             raise ParameterError(f"--probe {missing[0]}: not in {file.name}"
                                  + did_you_mean(missing[0], arrays))
         arrays = {s: arrays[s] for s in select}

@@ -65,11 +65,18 @@ def _settings(examples):
                                            HealthCheck.too_slow])
 
 
-def _assert_clean(code, err, target):
+def _assert_clean(code, err, target, several=False):
+    """Exit 0, or 2 with one line per error: one error, or with ``several`` (`validate`
+    reports every error of a file) several, each one line, then the count."""
     assert code in (0, 2), err
     if code == 2:
-        assert len(err.splitlines()) == 1 and "Traceback" not in err, err
-        assert err.startswith("loomgraph: error:"), err
+        lines = err.splitlines()
+        assert "Traceback" not in err, err
+        if several and len(lines) > 1:
+            assert lines[-1] == f"{target}: {len(lines) - 1} errors", err
+            lines = lines[:-1]
+        assert len(lines) == 1 or several, err
+        assert all(line.startswith("loomgraph: error:") for line in lines), err
 
 
 @pytest.mark.parametrize("path", GRAPH_FILES,
@@ -87,7 +94,7 @@ def test_mutated_graph_files_load_or_fail_cleanly(path, tmp_path_factory, capfd)
         target.write_text(mutate(original, mutations))
         capfd.readouterr()
         code = main(["validate", str(target)])
-        _assert_clean(code, capfd.readouterr().err.strip(), target)
+        _assert_clean(code, capfd.readouterr().err.strip(), target, several=True)
 
     check()
 
