@@ -87,3 +87,23 @@ def test_run_writes_a_readable_nmp_png(tmp_path, name):
     from loomgraph.cli import main
     assert main(["run", name, "stimulus:looming", "--out", str(tmp_path)]) == 0
     assert _ink((tmp_path / "nmp.png").read_bytes()) > 0.03
+
+
+def test_a_tasks_probe_thumbnails_share_one_scale_and_frame():
+    import base64
+
+    from loomgraph.sweep.tasks import probe_image, shared_scale
+    a, b = np.zeros((3, 4, 4)), np.zeros((3, 4, 4))
+    a[1] = 2.0
+    b[1, 0, 0] = 8.0
+    scale = shared_scale([a[1], b[1]])
+    assert scale == (0.0, 8.0)
+    ia, ib = probe_image(a, 1, scale), probe_image(b, 1, scale)
+    assert (ia["frame"], ia["min"], ia["max"]) == (ib["frame"], ib["min"], ib["max"]) == (1, 0.0, 8.0)
+
+    def pixels(image):
+        return np.asarray(Image.open(io.BytesIO(base64.b64decode(image["png"]))).convert("RGB"))
+    # 2 of 8 is a dark colour on the shared scale, not the top of a's own range
+    own = pixels(probe_image(a, 1))
+    assert pixels(ia)[0, 0].sum() < own[0, 0].sum()
+    assert (pixels(ib)[0, 0] == own[0, 0]).all()        # 8 of 8: the top colour

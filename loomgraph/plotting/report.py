@@ -44,7 +44,7 @@ def nmp_curves(title: str, panels: dict[str, list[dict[str, Any]]],
         ax.set_title(name + (f" (first {MAX_CURVES} of {len(runs)})" if len(runs) > MAX_CURVES else ""),
                      fontsize=10)
         ax.set_xlabel("frame")
-        ax.set_ylabel(curve.upper() if curve == "nmp" else curve)
+        ax.set_ylabel((curve.upper() if curve == "nmp" else curve) + " (a.u.)")
         if curve == "nmp":
             ax.set_ylim(-0.02, 1.02)
         ax.grid(alpha=0.3)
@@ -85,7 +85,7 @@ def ablation_bars(title: str, groups: Sequence[dict[str, Any]], metrics: Sequenc
         values = [g.get("alarm_frame") for g in groups]
         bars = ax.bar(x, [v if v is not None else 0 for v in values], 0.6, color="C3")
         ax.bar_label(bars, labels=["none" if v is None else f"{v:.1f}" for v in values], fontsize=7)
-        ax.set_ylabel("mean alarm frame")
+        ax.set_ylabel("mean alarm frame (frame)")
         ax.set_xticks(x, labels, rotation=30, ha="right", fontsize=8)
         ax.grid(axis="y", alpha=0.3)
     fig.suptitle(title, fontsize=11)

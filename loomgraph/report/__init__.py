@@ -278,25 +278,29 @@ def _probes(rows) -> str:
     tasks = [r for r in rows if r.get("probes")]
     if not tasks:
         return ""
-    out = ["<h2>Probed layers</h2>", "<p class='meta'>One frame of each probed port (the frame "
-           "of peak NMP unless the sweep says otherwise), scaled to its own range: magma for "
-           "non-negative maps, red–blue around 0 for signed ones.</p>"]
+    out = ["<h2>Probed layers</h2>", "<p class='meta'>One row per sequence: every probed port "
+           "at the same frame (the frame of peak NMP unless the sweep says otherwise), all on "
+           "the row's one colour scale, given at its left: magma from 0 for non-negative maps, "
+           "red–blue around 0 for signed ones.</p>"]
     groups: dict[tuple, list] = defaultdict(list)
     for row in tasks:
         groups[(row["model"], row["point"], row["dataset"])].append(row)
     shown = 0
     for (model, point, dataset), members in groups.items():
-        out.append(f"<h3>{esc(model)} / {esc(point)} / {esc(dataset)}</h3><div class='probes'>")
+        out.append(f"<h3>{esc(model)} / {esc(point)} / {esc(dataset)}</h3>")
         for row in members:
             if shown >= MAX_PROBE_IMAGES:
                 break
+            first = next(iter(row["probes"].values()))
+            out.append(f"<div class='probes'><p class='probe-row'>{esc(row['item'])}<br>frame "
+                       f"{first['frame']}<br>{fmt(first['min'])} … {fmt(first['max'])}</p>")
             for name, probe in row["probes"].items():
                 caption = (f"{row['item']} · {name} · frame {probe['frame']} · "
                            f"{fmt(probe['min'])} … {fmt(probe['max'])}")
                 out.append(f"<figure>{png_b64(probe['png'], caption, 'probe')}"
-                           f"<figcaption>{esc(caption)}</figcaption></figure>")
+                           f"<figcaption>{esc(name)}</figcaption></figure>")
                 shown += 1
-        out.append("</div>")
+            out.append("</div>")
     total = sum(len(r["probes"]) for r in tasks)
     if total > shown:
         out.append(f"<p class='meta'>{shown} of {total} probe images shown; all are in "

@@ -25,7 +25,8 @@ pre { background: #f6f8fa; padding: .6em .8em; overflow-x: auto; font-size: 12px
 .meta { color: #57606a; } .bad { color: #cf222e; } .ok { color: #1a7f37; }
 figure { margin: 1em 0; } figcaption { color: #57606a; font-size: 12px; }
 img.plot { max-width: 100%; border: 1px solid #eaeef2; }
-.probes { display: flex; flex-wrap: wrap; gap: 10px; }
+.probes { display: flex; flex-wrap: wrap; gap: 10px; margin-bottom: 6px; }
+.probe-row { width: 110px; margin: 0; font-size: 12px; color: #555; }
 .probes figure { margin: 0; width: 136px; } .probes img { width: 128px;
   image-rendering: pixelated; border: 1px solid #eaeef2; }
 details > summary { cursor: pointer; color: #0969da; }

@@ -68,13 +68,14 @@ def run(options) -> Section:
         ax.set_xlabel("frame", fontsize=7)
         twin = ax.twinx()
         twin.plot(t, nmp, color="tab:red", lw=1.3, label="NMP")
-        twin.axhline(0.7, color="tab:red", ls=":", lw=0.8)
+        twin.axhline(0.7, color="tab:red", ls=":", lw=0.8, label="spiking threshold 0.7")
         twin.set_ylim(0, 1.05)
         twin.set_ylabel("NMP (dimensionless)", fontsize=7, color="tab:red")
         if alarm is not None:
-            ax.axvline(alarm, color="k", ls="--", lw=0.8)
+            ax.axvline(alarm, color="k", ls="--", lw=0.8, label=f"alarm (frame {alarm})")
         ax.set_title(label, fontsize=8)
-        ax.legend(fontsize=6, loc="upper left")
+        handles = [h for a in (ax, twin) for h in a.get_legend_handles_labels()[0]]
+        ax.legend(handles=handles, fontsize=6, loc="upper left")
     for ax in axes[len(curves):]:
         ax.set_visible(False)
     thesis_note(fig, "Fig. 3.7(a) looming: only one pathway grows and the NMP crosses 0.7; "

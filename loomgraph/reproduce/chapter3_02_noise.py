@@ -78,7 +78,7 @@ def _section(rows, curves, ks, seeds, options) -> Section:
         ax.set_title(label, fontsize=9)
         ax.set_xlabel("frame")
         ax.legend(fontsize=7)
-    axes[0].set_ylabel("NMP")
+    axes[0].set_ylabel("NMP (dimensionless)")
     thesis_note(fig, "Fig. 3.9(b)-(d): with G or with D the NMP curves stay consistent "
                      "across k = 0…50 (not so without G & D), and the D layer alarms earlier "
                      "than the G layer.")

@@ -46,7 +46,7 @@ def run(options) -> Section:
         ax.set_title(f"moving background: {texture}", fontsize=9)
         ax.set_xlabel("frame (100 fps)")
         ax.legend(fontsize=7)
-    axes[0].set_ylabel("NMP (κ for TCM1/TCM2)")
+    axes[0].set_ylabel("NMP (κ for TCM1/TCM2; dimensionless)")
     thesis_note(fig, "Fig. 3.11(b): TPM's responses to three moving backgrounds are suppressed; "
                      "only the third scene gives a few spikes, from objects entering the view.")
 

@@ -103,6 +103,7 @@ def run(options) -> Section:
                             label=f"{label}" + (" (4 disks)" if kind == "diverging" else ""))
             ax.set_title(f"{' / '.join(kinds)}, {speed:g} px/s, I_b = 1", fontsize=8)
             ax.set_xlabel("frame")
+            ax.set_ylabel("NMP (dimensionless)", fontsize=7)
             ax.set_ylim(0, 1.05)
             ax.legend(fontsize=6, ncol=2)
     thesis_note(fig, "Fig. 3.12 / Table 3.2: all three models detect every looming disk "

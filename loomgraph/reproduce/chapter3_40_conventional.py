@@ -170,7 +170,7 @@ def run(options) -> Section:
                 title=f"Table 3.4: time per frame at {size[0]}×{size[1]}")
     labels = [f"{g[-1]}:{m}" for g in groups for m in METHODS]
     paired_bars(axes[1], labels, [r[f"{m} acc"] for r in accuracy for m in METHODS],
-                [THESIS_ACC[g][m] for g in groups for m in METHODS], ylabel="accuracy",
+                [THESIS_ACC[g][m] for g in groups for m in METHODS], ylabel="accuracy (fraction of clips)",
                 title="Table 3.5: best accuracy over each method's threshold (group:method)")
     axes[1].set_ylim(0, 1.05)
 

@@ -45,7 +45,9 @@ def run(options) -> Section:
         spread[n] = float(np.mean(np.ptp(outs, axis=0)))
         for c, label in enumerate(("eq. 5.2: L = I^n", "eq. 5.3: L'", "eq. 5.4: L_o")):
             axes[r, c].set_title(f"n = {n}: {label}", fontsize=9)
-            axes[r, c].set_xlabel("I")
+            axes[r, c].set_xlabel("input I (grey level, 0–255)")
+            axes[r, c].set_ylabel(("L = I^n (a.u.)", "L' (a.u.)", "L_o (normalised, 0–1)")[c],
+                                  fontsize=8)
         axes[r, 1].legend(fontsize=7)
     thesis_note(fig, "Fig. 5.5: output intensity is greatly increased at very low inputs; the "
                      "L_o curves are more consistent across I_m for n = 0.4 than for 0.5 or "

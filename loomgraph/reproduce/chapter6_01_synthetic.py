@@ -49,7 +49,7 @@ def run(options) -> Section:
         ax.axhline(0.7, color="k", ls=":", lw=0.8)
         ax.set_title(f"{key[0]}, {key[1]}, {key[2]}", fontsize=8)
         ax.set_xlabel("frame")
-    axes[0].set_ylabel("NMP")
+    axes[0].set_ylabel("NMP (dimensionless)")
     axes[0].legend(fontsize=6)
     thesis_note(fig, "Fig. 6.5, 6.6: on dim looming clips the proposed model alarms in time; "
                      "Yue's model responds little or not at all, Rind's does not tend to zero "

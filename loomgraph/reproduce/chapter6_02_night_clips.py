@@ -45,7 +45,7 @@ def run(options) -> Section:
         ax.set_title(f"{clip.name} ({'collision' if clip.collision else 'no collision'}, night)",
                      fontsize=9)
         ax.set_xlabel("frame")
-    axes[0].set_ylabel("NMP")
+    axes[0].set_ylabel("NMP (dimensionless)")
     axes[0].legend(fontsize=7)
     thesis_note(fig, "Fig. 6.5, 6.6: on four dim clips the proposed model alarms at frames 162, "
                      "169, 122, 163 of 200 (collision after frame 200); Rind's model at 199 and "

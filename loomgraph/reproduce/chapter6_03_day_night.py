@@ -47,7 +47,7 @@ def run(options) -> Section:
     ax1.axhline(hi, color="tab:orange", ls=":", label=f"day at ≥ {hi:g}")
     ax1.fill_between(np.arange(len(day)), 0, 255, where=~day, color="tab:blue", alpha=0.1,
                      label="night mode")
-    ax1.set_ylabel("grey level")
+    ax1.set_ylabel("mean luminance (grey level)")
     ax1.legend(fontsize=7)
     ax2.plot(r.outputs["day_nmp"], label="TPM NMP", lw=1)
     ax2.plot(r.outputs["night_nmp"], label="dim-light NMP", lw=1)
@@ -55,6 +55,7 @@ def run(options) -> Section:
     if r.alarm_frame is not None:
         ax2.axvline(r.alarm_frame, color="r", label=f"alarm {r.alarm_frame}")
     ax2.set_xlabel("frame")
+    ax2.set_ylabel("NMP (dimensionless)")
     ax2.legend(fontsize=7)
     thesis_note(fig, "7.2 (future work): an adaptive shift between day and night modes of "
                      "collision detection; no figure in the thesis.")

@@ -164,8 +164,10 @@ def compute(payload: dict[str, Any]) -> dict[str, Any]:
         if values is not None and values.ndim == 1:
             curves[name] = [None if not np.isfinite(v) else float(v) for v in values.astype(float)]
     frame = _probe_frame(payload["probe_frame"], result, metrics)
-    probes = {name: probe_image(result.probes[name], frame) for name in payload["probes"]
-              if name in result.probes and result.probes[name].ndim >= 3}
+    maps = {name: result.probes[name] for name in payload["probes"]
+            if name in result.probes and result.probes[name].ndim >= 3}
+    scale = shared_scale([values[frame] for values in maps.values()])
+    probes = {name: probe_image(values, frame, scale) for name, values in maps.items()}
     return {"metrics": metrics, "curves": curves, "probes": probes}
 
 
@@ -180,11 +182,24 @@ def _probe_frame(choice, result, metrics) -> int:
     return int(metrics.get("nmp_peak_frame", last))
 
 
-def probe_image(values: np.ndarray, frame: int) -> dict[str, Any]:
+def shared_scale(images) -> tuple[float, float] | None:
+    """One value range (lo, hi) for the grey maps of one task's probes at its probe frame,
+    so that the report's row of thumbnails can be compared cell by cell."""
+    grey = [np.asarray(m, dtype=np.float64) for m in images if np.ndim(m) == 2]
+    finite = [m[np.isfinite(m)] for m in grey]
+    finite = [m for m in finite if m.size]
+    if not finite:
+        return None
+    return min(float(m.min()) for m in finite), max(float(m.max()) for m in finite)
+
+
+def probe_image(values: np.ndarray, frame: int,
+                scale: tuple[float, float] | None = None) -> dict[str, Any]:
     """One frame of a probed port as a PNG (base64), with its value range.
 
-    Non-negative maps use a sequential colour map from 0 to the frame's max;
-    signed ones a diverging map symmetric about 0.
+    Non-negative maps use a sequential colour map from 0 to the max; signed ones a
+    diverging map symmetric about 0.  The range is ``scale`` (shared by a task's
+    probes, see :func:`shared_scale`), else the frame's own.
     """
     import cv2
     from matplotlib import colormaps
@@ -193,7 +208,7 @@ def probe_image(values: np.ndarray, frame: int) -> dict[str, Any]:
         rgb = np.clip(image, 0, 255).astype(np.uint8)
         lo, hi, cmap = 0.0, 255.0, "rgb"
     else:
-        lo, hi = float(np.nanmin(image)), float(np.nanmax(image))
+        lo, hi = scale or (float(np.nanmin(image)), float(np.nanmax(image)))
         if lo < 0:
             bound = max(abs(lo), abs(hi)) or 1.0
             norm, cmap, lo, hi = (image + bound) / (2 * bound), "RdBu_r", -bound, bound
