@@ -15,10 +15,13 @@ level = NORMAL
 
 
 def configure(verbosity: int) -> None:
-    """Set the verbosity (QUIET, NORMAL or VERBOSE) and route warnings through :func:`warn_line`."""
+    """Set the verbosity (QUIET, NORMAL or VERBOSE) and format warnings with :func:`warn_line`.
+
+    Only the formatting is replaced (not ``warnings.showwarning``), so code that records
+    warnings (``warnings.catch_warnings(record=True)``, ``pytest.warns``) still sees them."""
     global level
     level = verbosity
-    warnings.showwarning = _show_warning
+    warnings.formatwarning = _format_warning
     if verbosity <= QUIET:
         warnings.simplefilter("ignore")
 
@@ -29,8 +32,8 @@ def warn_line(message: str, where: str | None = None) -> str:
     return f"loomgraph: warning: {text}" + (f" ({where})" if where and level >= VERBOSE else "")
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
-    print(warn_line(message, f"{filename}:{lineno}"), file=file or sys.stderr)
+def _format_warning(message, category, filename, lineno, line=None) -> str:
+    return warn_line(message, f"{filename}:{lineno}") + "\n"
 
 
 def progress_wanted(stream=None) -> bool:

@@ -82,17 +82,17 @@ def test_validate_ok(capsys):
     assert capsys.readouterr().out.count("ok: ") == 2
 
 
-def test_warnings_are_one_line_and_quiet_drops_them(tmp_path, capsys):
-    console.configure(console.NORMAL)
-    try:
+def test_warnings_are_one_line_and_quiet_drops_them():
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        console.configure(console.NORMAL)
         warnings.warn("a frame\nis odd", UserWarning)
-        assert capsys.readouterr().err == "loomgraph: warning: a frame is odd\n"
+        assert [warnings.formatwarning(w.message, w.category, w.filename, w.lineno)
+                for w in seen] == ["loomgraph: warning: a frame is odd\n"]
         console.configure(console.QUIET)
         warnings.warn("dropped", UserWarning)
-        assert capsys.readouterr().err == ""
-    finally:
-        warnings.resetwarnings()
-        console.configure(console.NORMAL)
+        assert len(seen) == 1
+    console.configure(console.NORMAL)
 
 
 def test_stray_file_in_an_image_folder_warns_in_one_line(tmp_path):
