@@ -3,8 +3,9 @@
 The loader stops at the first error.  To find the next one, the faulty entry is taken out
 of a copy of the document (a parameter, an input edge, a node, an output, a top-level key)
 and the file is loaded again.  Errors that only follow from an entry taken out — a
-consumer of a removed node, an input left unconnected by a removed edge — are not
-reported; the node they are in is taken out silently as well.  So each reported error is
+consumer of a removed node, an input left unconnected by a removed or misspelt edge, the
+key a misspelt key meant now missing — are not reported; the node they are in is taken out
+silently as well (a missing top-level key ends the search).  So each reported error is
 one the user has to fix, and fixing them all leaves the file valid (or reveals errors the
 earlier ones hid, such as a cycle among nodes that did not load).
 """
@@ -26,6 +27,7 @@ class _Repair:
         self.data = data
         self.removed_nodes: set[str] = set()
         self.cut: set[tuple[str, str]] = set()   # (node, input port) edges taken out
+        self.emptied: set[tuple] = set()         # mappings a key was taken out of
 
     def nodes(self) -> dict:
         nodes = self.data.get("nodes") if isinstance(self.data, dict) else None
@@ -46,8 +48,10 @@ class _Repair:
             return True
         loc = parse_loc(err.key)
         if len(loc) == 3 and loc[0] == "nodes" and loc[2] == "inputs" and "not connected" in msg:
-            return any(node == loc[1] and f"input {port!r}" in msg for node, port in self.cut)
-        return False
+            # a misspelt port name, or an edge taken out, leaves an input unconnected
+            return any(node == loc[1] for node, _ in self.cut)
+        # a misspelt key, taken out, leaves the key it meant missing
+        return msg.startswith("missing required") and loc[:-1] in self.emptied
 
     def take_out(self, loc: tuple) -> bool:
         """Take the faulty entry at ``loc`` out of the document; False if nothing can go."""
@@ -60,6 +64,7 @@ class _Repair:
             if len(loc) >= 4 and isinstance(node, dict) and loc[2] in ("params", "inputs") \
                     and isinstance(node.get(loc[2]), dict) and loc[3] in node[loc[2]]:
                 del node[loc[2]][loc[3]]
+                self.emptied.add(loc[:3])
                 if loc[2] == "inputs":
                     self.cut.add((name, loc[3]))
                 return True
@@ -67,6 +72,7 @@ class _Repair:
         if head in ("outputs", "params") and len(loc) >= 2 and isinstance(data.get(head), dict) \
                 and loc[1] in data[head]:
             del data[head][loc[1]]
+            self.emptied.add((head,))
             return True
         if head in ("probes",) and head in data:
             del data[head]
@@ -74,6 +80,7 @@ class _Repair:
         if len(loc) == 1 and head not in ("loomgraph", "name", "inputs", "nodes", "base") \
                 and head in data:
             del data[head]
+            self.emptied.add(())
             return True
         return False
 

@@ -30,7 +30,7 @@ def test_pyproject_registers_the_entry_point():
     eps = meta["project"]["entry-points"]["loomgraph.layers"]
     assert eps == {"contrast_gain": "loomgraph_contrast_gain:ContrastGain"}
     ours = tomllib.loads((REPO / "pyproject.toml").read_text())
-    assert ours["project"]["entry-points"]["loomgraph.layers"] == {"builtin": "layers:builtin_layers"}
+    assert ours["project"]["entry-points"]["loomgraph.layers"] == {"builtin": "loomgraph.layers:builtin_layers"}
 
 
 def test_plugin_graph_loads_and_runs(plugin_registry):
