@@ -30,9 +30,10 @@ def test_version(capsys):
 
 
 def test_a_closed_pipe_exits_quietly():
+    whole = subprocess.run(LOOMGRAPH + ["layers"], capture_output=True, text=True, cwd=REPO)
     run = subprocess.run(" ".join(LOOMGRAPH) + " layers | head -1", shell=True,
                          capture_output=True, text=True, cwd=REPO)
-    assert run.stdout.count("\n") == 1 and run.stdout.startswith("alarm")
+    assert run.stdout == whole.stdout.splitlines(keepends=True)[0]
     assert run.stderr == ""
     run = subprocess.run(" ".join(LOOMGRAPH) + " show day_night | head -2", shell=True,
                          capture_output=True, text=True, cwd=REPO)
