@@ -1,6 +1,6 @@
 import numpy as np
 
-from layers.adaptation import Adaptation
+from loomgraph.layers.adaptation import Adaptation
 
 from ._stepper import Stepper
 

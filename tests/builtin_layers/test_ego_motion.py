@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from scipy.ndimage import shift as nd_shift
 
-from layers.ego_motion import EgoMotion
+from loomgraph.layers.ego_motion import EgoMotion
 
 from ._stepper import Stepper
 

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from layers.looming_cue import LoomingCue
+from loomgraph.layers.looming_cue import LoomingCue
 
 from ._stepper import Stepper
 

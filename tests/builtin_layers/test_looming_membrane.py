@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from layers.looming_membrane import LoomingMembrane
+from loomgraph.layers.looming_membrane import LoomingMembrane
 
 from ._stepper import Stepper
 
