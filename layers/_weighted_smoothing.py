@@ -16,12 +16,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from loomgraph.extras import Optional
+from loomgraph.extras import OptionalModule
 
 FEATURE = "the LIME, BIMEF and Tanaka enhancers"
-sp = Optional("scipy.sparse", FEATURE)
-sparse_linalg = Optional("scipy.sparse.linalg", FEATURE)
-fft = Optional("scipy.fft", FEATURE)
+sp = OptionalModule("scipy.sparse", FEATURE)
+sparse_linalg = OptionalModule("scipy.sparse.linalg", FEATURE)
+fft = OptionalModule("scipy.fft", FEATURE)
 
 
 def _difference(n: int) -> sp.csr_matrix:

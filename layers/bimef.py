@@ -54,7 +54,8 @@ def bimef_enhance(rgb: np.ndarray, *, mu: float, a: float, b: float, lam: float,
     is_dark = cv2.resize(t, (50, 50), interpolation=cv2.INTER_AREA) < dark
     if is_dark.any():
         y_dark = y[is_dark]
-        k = float(require("scipy.optimize", "the BIMEF enhancer").minimize_scalar(lambda kk: -image_entropy(brightness_transfer(y_dark, kk, a, b)),
+        minimize_scalar = require("scipy.optimize", "the BIMEF enhancer").minimize_scalar
+        k = float(minimize_scalar(lambda kk: -image_entropy(brightness_transfer(y_dark, kk, a, b)),
                                   bounds=(1.0, k_max), method="bounded").x)
         exposed = np.minimum(brightness_transfer(image, k, a, b), 1.0)
     else:

@@ -92,7 +92,8 @@ def cmd_run(args) -> int:
     console.detail(f"{graph.name}: {graph.file}, {len(graph.nodes)} nodes, mode {args.mode}, "
                    f"{'native size' if size is None else f'{size[0]}x{size[1]}'} at {fps:g} fps")
     result = graph.run(source, fps=fps, size=size, probes=args.probe, mode=args.mode,
-                       progress=bar, chunk=1 if streaming else (progress_chunk(size) if bar else 256),
+                       progress=bar,
+                       chunk=1 if streaming else (progress_chunk(size) if bar else 256),
                        on_chunk=alarms, stop_on_interrupt=True)
     files = write_result(result, out, plot=not args.no_plot)
     if alarms is not None:

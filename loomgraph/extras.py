@@ -3,8 +3,8 @@
 The core install runs every TPM-family, DLMCE and dim-light graph.  What not every user needs
 is an extra (pyproject.toml): ``sweep`` (Dask), ``baselines`` (mahotas, scipy: the compared
 methods) and ``images`` (scikit-image's photographs).  A module imports its optional
-dependency through :func:`require` (or an :class:`Optional` proxy at module level), so a
-missing one is a :class:`MissingExtraError` naming the extra, not an ImportError traceback.
+dependency through :func:`require` (or an :class:`OptionalModule` proxy at module level), so
+a missing one is a :class:`MissingExtraError` naming the extra, not an ImportError traceback.
 """
 
 from __future__ import annotations
@@ -39,8 +39,9 @@ def require(module: str, feature: str) -> ModuleType:
                                 f"pip install 'loomgraph[{extra}]'") from None
 
 
-class Optional:
-    """A module imported on first use: ``sp = Optional("scipy.sparse", "LIME")`` then ``sp.diags``."""
+class OptionalModule:
+    """A module imported on first use: ``sp = OptionalModule("scipy.sparse", "LIME")``, then
+    ``sp.diags(...)``; a missing module is a :class:`MissingExtraError`."""
 
     def __init__(self, module: str, feature: str):
         self._module, self._feature = module, feature
