@@ -20,6 +20,7 @@ import json
 import sys
 from pathlib import Path
 
+from .. import console
 from ..errors import LoomgraphError, ParameterError
 
 _HEAD = ("| clip | light | frames | contact | first alarm | ttc at alarm (s) | verdict |\n"
@@ -74,11 +75,11 @@ def run(args) -> int:
 
     def progress(clip, name):
         done[0] += 1
-        if sys.stderr.isatty():
+        if console.progress_wanted():
             print(f"\r{done[0]}/{len(clips) * len(graphs)} runs", end="", file=sys.stderr)
 
     evaluations = evaluate_graphs(graphs, clips, progress=progress)
-    if sys.stderr.isatty():
+    if console.progress_wanted():
         print(file=sys.stderr)
     text = _report(evaluations, rules, args.clips)
     print(text)
@@ -169,7 +170,7 @@ def _cross_validate(args) -> int:
         raise ParameterError(f"{args.sweep}: no model {unknown[0]!r}; the sweep's models are "
                              f"{', '.join(sweep.models)}")
     out = Path(args.out) if args.out else Path("out") / "evaluate" / sweep.name
-    report = run_sweep(sweep, out, workers=args.workers, progress=sys.stderr.isatty())
+    report = run_sweep(sweep, out, workers=args.workers, progress=console.progress_wanted())
     if report.failed:
         raise LoomgraphError(f"{report.failed} sweep tasks failed (see {out / 'failures'}); "
                              "fix them and rerun: finished tasks are kept")

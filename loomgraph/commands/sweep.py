@@ -41,6 +41,7 @@ def _print_tasks(sweep, store, done, out) -> None:
 
 
 def run(args) -> int:
+    from .. import console
     from ..sweep import Store, load_sweep, run_sweep
     sweep = load_sweep(args.sweep)
     out = Path(args.out) if args.out else Path("out") / "sweeps" / sweep.name
@@ -53,7 +54,7 @@ def run(args) -> int:
             sys.stdout = open(os.devnull, "w")
         return 0
     report = run_sweep(sweep, out, scheduler=args.scheduler, workers=args.workers,
-                       progress=not args.quiet and sys.stderr.isatty())
+                       progress=not args.quiet and console.progress_wanted())
     print(f"sweep {sweep.name}: {_plural(report.total, 'task')}, {report.skipped} already "
           f"finished, {report.ok} ran now, {report.failed} failed ({report.seconds:.1f} s"
           + (f" on {report.cluster}" if report.cluster else "") + ")")
