@@ -17,18 +17,21 @@ _PRESETS = {"ultrafast": cv2.DISOPTICAL_FLOW_PRESET_ULTRAFAST,
             "medium": cv2.DISOPTICAL_FLOW_PRESET_MEDIUM}
 _FIT_STEP = 3          # the similarity fit samples every 3rd row and column
 _MIN_SIDE = 16          # DIS needs a few pyramid levels; smaller frames get zero flow
-_DIS: dict[str, object] = {}
+_DIS: dict[tuple, object] = {}
 _DIS_LOCK = threading.Lock()
 
 
 def _flow(preset: str, previous: np.ndarray, current: np.ndarray) -> np.ndarray:
     """DIS optical flow from ``previous`` to ``current`` (uint8).  One DIS object per preset
-    is kept for the process (creating one costs ~1 ms, a frame's flow ~0.1 ms); the lock
-    keeps two executor threads from sharing it at once."""
+    and frame size is kept for the process (creating one costs ~1 ms, a frame's flow ~0.1 ms);
+    the lock keeps two executor threads from sharing it at once.  Keyed by the size too: a
+    DIS object that has seen frames of another size gives other flows (so results depended
+    on what ran before in the process)."""
     with _DIS_LOCK:
-        dis = _DIS.get(preset)
+        key = (preset, previous.shape)
+        dis = _DIS.get(key)
         if dis is None:
-            dis = _DIS[preset] = cv2.DISOpticalFlow_create(_PRESETS[preset])
+            dis = _DIS[key] = cv2.DISOpticalFlow_create(_PRESETS[preset])
         return dis.calc(previous, current, None)
 
 
