@@ -11,9 +11,9 @@ threads itself) in wall time.  Ratios are taken between numbers measured in
 the same run.
 
 Yardsticks: TPM-shaped graphs get the plain-numpy and the hand-fused Numba
-versions (:mod:`benchmarks.tpm_numpy`, :mod:`benchmarks.tpm_fused`);
+versions (:mod:`loomgraph.benchmarks.tpm_numpy`, :mod:`loomgraph.benchmarks.tpm_fused`);
 dark adaptation gets OpenCV's CLAHE on the same images
-(:mod:`benchmarks.clahe`).  The thesis' MATLAB timings (MODELS.md §6) are the
+(:mod:`loomgraph.benchmarks.clahe`).  The thesis' MATLAB timings (MODELS.md §6) are the
 last column.
 """
 
@@ -110,7 +110,8 @@ def clip_for(graph, size: tuple[int, int], n: int, spec: str | None) -> np.ndarr
 def dim_photograph(size: tuple[int, int]) -> np.ndarray:
     """A colour photograph (scikit-image's astronaut) at ``size``, dimmed to a quarter."""
     import cv2
-    from skimage import data
+    from loomgraph.extras import require
+    data = require("skimage.data", "the dark-adaptation benchmark")
     image = cv2.resize(data.astronaut(), (size[1], size[0]), interpolation=cv2.INTER_LINEAR)
     return (image.astype(np.float32) * 0.25).astype(np.uint8)
 
@@ -137,6 +138,9 @@ def measure(graph, *, size: tuple[int, int] | None = None, frames: int | None = 
     clip = clip_for(graph, size, n, spec)
     context = graph.context(fps=graph.fps, size=size)
     others = yardsticks_for(graph, context) if yardsticks else {}
+    if log:
+        log(f"  {graph.name} {size[0]}x{size[1]}: warming up (compiling) the graph"
+            + (f" and {', '.join(others)}" if others else ""))
     first = graph.run(clip[:min(n, 3)], fps=graph.fps, size=size, parallel=parallel)
     first_parallel = bool(getattr(first, "parallel", False))
     del first
@@ -151,6 +155,9 @@ def measure(graph, *, size: tuple[int, int] | None = None, frames: int | None = 
         result = graph.run(clip, fps=graph.fps, size=size, parallel=parallel)
         best = min(best, clock() - start)
         del result
+        if log and others:
+            log(f"  {graph.name}: repeat {r + 1}/{repeat}: graph {1e3 * best / n:.3f} ms/frame; "
+                f"timing {', '.join(others)}")
         for name, run in others.items():
             part = clip[:NUMPY_MAX_FRAMES] if name == "numpy" else clip
             clock = time.thread_time if name in SINGLE_THREADED else time.perf_counter
@@ -158,7 +165,7 @@ def measure(graph, *, size: tuple[int, int] | None = None, frames: int | None = 
             run(part)
             best_other[name] = min(best_other[name], (clock() - start) / len(part))
         if log:
-            log(f"  {graph.name}: repeat {r + 1}/{repeat}: {1e3 * best / n:.3f} ms/frame")
+            log(f"  {graph.name}: repeat {r + 1}/{repeat} done: {1e3 * best / n:.3f} ms/frame")
     thesis_ms, note = _thesis(graph, size)
     return Measurement(graph=graph.name, size=size, frames=n, seconds=best,
                        parallel=first_parallel, yardsticks=best_other, thesis_ms=thesis_ms,

@@ -23,10 +23,12 @@ _DIS_LOCK = threading.Lock()
 
 def _flow(preset: str, previous: np.ndarray, current: np.ndarray) -> np.ndarray:
     """DIS optical flow from ``previous`` to ``current`` (uint8).  One DIS object per preset
-    is kept for the process (creating one costs ~1 ms, a frame's flow ~0.1 ms); the lock
-    keeps two executor threads from sharing it at once."""
-    key = (preset, previous.shape)   # one per frame size: a DIS object reused at another
-    with _DIS_LOCK:                  # size gave different flows (tests/test_collision.py)
+    and frame size is kept for the process (creating one costs ~1 ms, a frame's flow ~0.1 ms);
+    the lock keeps two executor threads from sharing it at once.  Keyed by the size too: a
+    DIS object that has seen frames of another size gives other flows (so results depended
+    on what ran before in the process)."""
+    with _DIS_LOCK:
+        key = (preset, previous.shape)
         dis = _DIS.get(key)
         if dis is None:
             dis = _DIS[key] = cv2.DISOpticalFlow_create(_PRESETS[preset])

@@ -21,8 +21,9 @@ from pathlib import Path
 import yaml
 
 from .errors import ParameterError, did_you_mean
+from .graphfiles import bundled_dir
 
-GRAPHS = Path(__file__).resolve().parents[1] / "graphs"
+GRAPHS = bundled_dir()
 COMBOS = GRAPHS / "combos"
 
 #: cue method → (thesis label, description, default threshold, node block with SRC for the

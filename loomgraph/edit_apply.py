@@ -7,15 +7,17 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field
-from typing import Any, Iterable
+from typing import TYPE_CHECKING, Any, Iterable
 
 from .edit_kinds import (AddEdit, ConnectEdit, DisconnectEdit, EditError, OutputsEdit, RemoveEdit,
                          SetEdit, SwapEdit, SwitchEdit, edge_parts, edge_value, parse_edits,
                          switches)
 from .errors import GraphFileError, RegistryError, did_you_mean
-from .graph import Graph, load_document
 from .registry import Registry
 from .yamlfile import Document, format_loc
+
+if TYPE_CHECKING:
+    from .graph import Graph
 
 
 @dataclass
@@ -334,7 +336,7 @@ def apply_edits(graph: Graph, edits: Iterable[Any], *, name: str | None = None) 
     label = f"{graph.file} + {len(parsed)} edit{'s' if len(parsed) != 1 else ''}" if parsed \
         else graph.file
     try:
-        return load_document(Document(data=data, file=label, lines={}), graph.registry)
+        return graph.with_document(Document(data=data, file=label, lines={}))
     except GraphFileError as exc:
         index = _blame(state, exc.key)
         where = f" ({exc.key})" if exc.key else ""

@@ -6,14 +6,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .edit_apply import edit_document
 from .edit_kinds import (AddEdit, ConnectEdit, DisconnectEdit, Edit, EditError, OutputsEdit,
                          RemoveEdit, SetEdit, SwapEdit, SwitchEdit, edge_parts, edge_value)
 from .errors import RegistryError
-from .graph import Graph
 from .registry import Registry
+
+if TYPE_CHECKING:
+    from .graph import Graph
 
 
 def canonical(graph: Graph) -> dict[str, Any]:

@@ -10,13 +10,14 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Iterable, Mapping
 
 from pydantic import ValidationError
 
-from . import runtime, schema
+from . import runtime, schema, variants
 from .errors import GraphFileError, ParameterError, PortError, RegistryError, did_you_mean
 from .graph_types import INPUT_PORT, Edge, Node, PortRef
+from .graphfiles import graph_path
 from .layer import Context, Layer, LayerParams
 from .ports import Port
 from .registry import Registry, default_registry
@@ -59,6 +60,10 @@ class Graph:
         h, w = size or self.size or (96, 128)
         return Context(fps=float(fps or self.fps), height=int(h), width=int(w))
 
+    def with_document(self, doc: Document) -> "Graph":
+        """A new graph built from ``doc`` with this graph's registry (what edits rebuild)."""
+        return build_graph(doc, self.registry)
+
     def with_params(self, overrides: Mapping[str, Any]) -> "Graph":
         """A copy with parameters changed: ``{"node.param": v}`` or ``{"graph_param": v}``."""
         return _apply_overrides(self, overrides)
@@ -81,23 +86,66 @@ class Graph:
         raise ParameterError(f"probe {name!r}: node {node_name!r} ({node.layer.name}) has no port "
                              f"{port!r}{did_you_mean(port, ports)}")
 
-    def run(self, frames, fps: float | None = None, **kwargs):
-        """Run on frames; see :func:`loomgraph.runtime.run` for the options."""
-        return runtime.run(self, frames, fps=fps, **kwargs)
+    def run(self, frames, fps: float | None = None, *, size: tuple[int, int] | None = None,
+            probes: Iterable[str] = (), params: Mapping[str, Any] | None = None,
+            mode: str = "compiled", chunk: int = 256, progress: bool = False,
+            total: int | None = None, source: str | None = None, on_chunk=None,
+            fuse: bool = True, parallel: bool | None = None, stop_on_interrupt: bool = False):
+        """Run on ``frames`` and return a :class:`~loomgraph.result.Result`.
+
+        - ``frames``: an array (T, H, W) or (T, H, W, 3), any iterable of frames (read in
+          chunks), or a :func:`loomgraph.media.open_source` source;
+        - ``fps``: the frame rate (default: the source's, else the graph's);
+        - ``size``: the processing size (H, W) (default: the graph's);
+        - ``probes``: ``"node.port"`` names to record every frame (``Result.probes``);
+        - ``params``: parameter overrides ``{"node.param": value}``;
+        - ``mode``: ``"compiled"`` (one Numba loop), ``"interpreted"`` (node by node) or
+          ``"python"`` (the kernels' Python source, for breakpoints);
+        - ``chunk``: frames per executor call;
+        - ``progress``: a tqdm bar, of ``total`` frames (default: the source's length);
+        - ``source``: the input's name in the result;
+        - ``on_chunk``: ``on_chunk(records, t0)`` is called after each chunk (live alarms);
+        - ``fuse``: use the layers' row forms; ``parallel``: several cores (None: when it pays);
+        - ``stop_on_interrupt``: the first Ctrl-C returns the result so far.
+
+        See :func:`loomgraph.runtime.run` for the details."""
+        return runtime.run(self, frames, fps=fps, size=size, probes=probes, params=params, mode=mode,
+                   chunk=chunk, progress=progress, total=total, source=source,
+                   on_chunk=on_chunk, fuse=fuse, parallel=parallel,
+                   stop_on_interrupt=stop_on_interrupt)
+
+    def draw(self, path: str | Path | None = None):
+        """A picture of the graph (nodes in schedule order, ports, delay edges dashed);
+        saved to ``path`` (.svg, .png or .pdf) if given.  Notebooks show it inline."""
+        from .plotting.graph import Drawing, draw_graph
+        drawing = Drawing(self.name, draw_graph(self))
+        if path is not None:
+            drawing.save(path)
+        return drawing
+
+    def __repr__(self) -> str:
+        from .notebook import graph_repr
+        return graph_repr(self)
+
+    def _repr_html_(self) -> str:
+        from .notebook import graph_html
+        return graph_html(self)
 
 
 # --------------------------------------------------------------------------- loading
 
 def load(path: str | Path, *, registry: Registry | None = None,
          overrides: Mapping[str, Any] | None = None) -> Graph:
-    """Load and validate a graph file."""
-    graph = load_document(read_yaml(path), registry or default_registry())
+    """Load and validate a graph file: a path, or a bundled graph's name (``"tpm"``)."""
+    graph = variants.load_document(read_yaml(graph_path(path)), registry or default_registry(),
+                                   build_graph)
     return _apply_overrides(graph, overrides) if overrides else graph
 
 
 def loads(text: str, *, file: str = "<string>", registry: Registry | None = None) -> Graph:
-    """Load a graph from YAML text."""
-    return load_document(parse_yaml(text, file), registry or default_registry())
+    """Load a graph from YAML text (a variant's relative ``base:`` is found from ``file``)."""
+    return variants.load_document(parse_yaml(text, file), registry or default_registry(),
+                                  build_graph)
 
 
 def _check_version(doc: Document) -> None:
@@ -112,8 +160,8 @@ def _check_version(doc: Document) -> None:
                         f"version {schema.FORMAT_VERSION}: upgrade loomgraph", ("loomgraph",))
 
 
-def load_document(doc: Document, registry: Registry) -> Graph:
-    """Validate a parsed graph document and resolve it into a :class:`Graph`."""
+def build_graph(doc: Document, registry: Registry) -> Graph:
+    """Validate a parsed graph document (not a variant) and resolve it into a :class:`Graph`."""
     _check_version(doc)
     try:
         spec = schema.GraphSpec.model_validate(doc.data)
@@ -289,6 +337,6 @@ def _apply_overrides(graph: Graph, overrides: Mapping[str, Any] | None) -> Graph
         node["params"][param_name] = value
     doc = Document(data=data, file=graph.document.file, lines=graph.document.lines)
     try:
-        return load_document(doc, graph.registry)
+        return build_graph(doc, graph.registry)
     except GraphFileError as exc:
         raise ParameterError(f"--set: {exc.bare_message}" + (f" ({exc.key})" if exc.key else "")) from None

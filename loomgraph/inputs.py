@@ -6,21 +6,9 @@ Used by the commands, the sweep loader and the benchmarks alike.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from .errors import ParameterError
+from .graphfiles import graph_path  # noqa: F401 (a bare name like tpm means the bundled graph)
 from .media import open_source
-
-REPO_GRAPHS = Path(__file__).resolve().parents[1] / "graphs"
-
-
-def graph_path(text: str) -> Path:
-    """A graph file path; a bare name like ``tpm`` means ``graphs/tpm.yaml``."""
-    path = Path(text)
-    if path.exists() or path.suffix in (".yaml", ".yml"):
-        return path
-    candidate = REPO_GRAPHS / f"{text}.yaml"
-    return candidate if candidate.exists() else path
 
 
 def parse_size(text: str | None) -> tuple[int, int] | None:

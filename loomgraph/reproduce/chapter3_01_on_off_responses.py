@@ -62,18 +62,20 @@ def run(options) -> Section:
                                       squeeze=False)).ravel()
     for ax, (label, on, off, nmp, alarm) in zip(axes, curves):
         t = np.arange(len(nmp))
-        ax.plot(t, on, color="tab:cyan", lw=1, label="SS_on")
-        ax.plot(t, off, color="tab:blue", lw=1, label="SS_off")
-        ax.set_ylabel("channel sum", fontsize=7)
+        ax.plot(t, on, color="tab:green", lw=1.2, label="SS_on")
+        ax.plot(t, off, color="tab:blue", lw=1.2, ls="--", label="SS_off")
+        ax.set_ylabel("channel sum (a.u.)", fontsize=7)
+        ax.set_xlabel("frame", fontsize=7)
         twin = ax.twinx()
         twin.plot(t, nmp, color="tab:red", lw=1.3, label="NMP")
-        twin.axhline(0.7, color="tab:red", ls=":", lw=0.8)
+        twin.axhline(0.7, color="tab:red", ls=":", lw=0.8, label="spiking threshold 0.7")
         twin.set_ylim(0, 1.05)
-        twin.set_ylabel("NMP", fontsize=7, color="tab:red")
+        twin.set_ylabel("NMP (dimensionless)", fontsize=7, color="tab:red")
         if alarm is not None:
-            ax.axvline(alarm, color="k", ls="--", lw=0.8)
+            ax.axvline(alarm, color="k", ls="--", lw=0.8, label=f"alarm (frame {alarm})")
         ax.set_title(label, fontsize=8)
-        ax.legend(fontsize=6, loc="upper left")
+        handles = [h for a in (ax, twin) for h in a.get_legend_handles_labels()[0]]
+        ax.legend(handles=handles, fontsize=6, loc="upper left")
     for ax in axes[len(curves):]:
         ax.set_visible(False)
     thesis_note(fig, "Fig. 3.7(a) looming: only one pathway grows and the NMP crosses 0.7; "
