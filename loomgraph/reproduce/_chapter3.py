@@ -52,6 +52,11 @@ def spike_total(result) -> int:
     return int(np.count_nonzero(result.outputs["spike"]))
 
 
+def beta_n_cell(label: str, frame_size: tuple[int, int]) -> float:
+    """β · n_cell of a model's exponential NMP (eq. 3.23) at a frame size, from its graph."""
+    return float(model(label).nodes["nmp"].params.beta) * frame_size[0] * frame_size[1]
+
+
 def spike_threshold(label: str) -> float | None:
     """The B5 threshold on the model's NMP (None for Fu's SFA spikes)."""
     graph = model(label)

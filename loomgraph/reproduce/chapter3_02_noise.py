@@ -13,7 +13,8 @@ import numpy as np
 
 from ..stimuli import generate
 from . import Section, markdown_table
-from ._chapter3 import COLOURS, figure, frame_text, png, run_model, size, thesis_note
+from ._chapter3 import (COLOURS, beta_n_cell, figure, frame_text, png, run_model, size,
+                        thesis_note)
 
 TITLE = "Fig. 3.9: noise robustness — TPM without G & D, with G, with D (k = 0…50)"
 
@@ -44,7 +45,7 @@ def run(options) -> Section:
 
 def _noise_rows(label, stem, mode, ks, seeds, options, rows, curves, clean):
     for k in ks:
-        alarms, nmps, c_min_frames = [], [], []
+        alarms, nmps, c_min_frames, ratio_mp = [], [], [], []
         for seed in seeds:
             frames = generate("noisy_looming", {"k": k, "noise_mode": mode}, size=size(options),
                               fps=FPS, seed=seed)
@@ -53,6 +54,7 @@ def _noise_rows(label, stem, mode, ks, seeds, options, rows, curves, clean):
             nmps.append(result.outputs["nmp"])
             c_min = np.minimum(result.outputs["ss_on"], result.outputs["ss_off"])
             c_min_frames.append(int(np.count_nonzero(c_min > 1)))
+            ratio_mp.extend(result.outputs["mp"][c_min > 1].tolist())
         nmp = np.mean(nmps, axis=0)
         clean.setdefault((label, mode), nmp)
         if mode == "pixel":
@@ -60,7 +62,9 @@ def _noise_rows(label, stem, mode, ks, seeds, options, rows, curves, clean):
         rows.append({"variant": label, "noise": mode, "k": k, "alarm_frame": frame_text(alarms[0]),
                      f"alarms_of_{len(seeds)}_seeds": sum(a is not None for a in alarms),
                      "NMP_deviation_from_k0": float(np.mean(np.abs(nmp - clean[(label, mode)]))),
-                     "frames_with_C_min_above_1": float(np.mean(c_min_frames))})
+                     "frames_with_C_min_above_1": float(np.mean(c_min_frames)),
+                     "median_MP_where_C_min_above_1":
+                         float(np.median(ratio_mp)) if ratio_mp else None})
 
 
 def _section(rows, curves, ks, seeds, options) -> Section:
@@ -114,15 +118,38 @@ def _section(rows, curves, ks, seeds, options) -> Section:
         "",
         frame_text_line,
         "",
-        "Why TPM loses the alarm at higher k: the D layer normalises each channel by its own "
-        "maximum (eq. 3.9–3.10), so in the channel the dark disk does not excite (ON) the "
-        "largest noise clusters pass with P_E ≈ 1 and survive T_c; once Σ Ŝ_on > 1 the "
-        "competition (3.22) takes the ratio branch, MP = C_max / C_min − 1 is a few units "
-        "against β · n_cell = 3072, and the NMP collapses. The G layer normalises the same way "
-        "(by max|Ce|) and amplifies up to C_ω = 4 times, so TPM-G alarms earlier on the clean "
-        "disk but loses the alarm as soon as the noise survives in the silent channel.",
-        "",
+        *_why_tpm_loses_the_alarm(by, ks, d_alarms, g_alarms, options),
         markdown_table(rows),
         "![Fig. 3.9 measured](fig3_9_noise.png)",
     ]
     return Section("\n".join(text), tables={"fig3_9_noise": rows}, figures={"fig3_9_noise": png(fig)})
+
+
+def _why_tpm_loses_the_alarm(by, ks, d_alarms, g_alarms, options) -> list[str]:
+    """The explanation of a lost TPM alarm, printed only when the measurement shows one, with
+    the measured figures it rests on."""
+    lost = [k for k, a in zip(ks, d_alarms) if a == "–"]
+    if not lost:
+        return ["TPM with D keeps its alarm at every k measured.", ""]
+    ratio = [k for k in lost if by[("TPM (with D)", "pixel", k)]["frames_with_C_min_above_1"] > 0]
+    text = f"TPM with D loses the alarm at k = {', '.join(map(str, lost))}."
+    if ratio:
+        k = ratio[0]
+        row = by[("TPM (with D)", "pixel", k)]
+        scale = beta_n_cell("tpm", size(options))
+        mp = row["median_MP_where_C_min_above_1"]
+        text += (
+            f" At k = {k} the weaker channel sum exceeds 1 on {row['frames_with_C_min_above_1']:.3g} "
+            "frames: the D layer normalises each channel by its own maximum (eq. 3.9–3.10), so "
+            "in the channel the disk does not excite the largest noise clusters pass with "
+            "P_E ≈ 1 and survive T_c; with C_min > 1 the competition (3.22) takes the ratio "
+            f"branch, MP = C_max / C_min − 1 has a median of {mp:.3g} on those frames against "
+            f"β · n_cell = {scale:g}, and NMP = 1 − exp(−MP / (β · n_cell)) = "
+            f"{1 - np.exp(-mp / scale):.3g}.")
+    g_clean, d_clean = g_alarms[0], d_alarms[0]
+    g_lost = [k for k, a in zip(ks, g_alarms) if a == "–"]
+    if g_clean != "–" and d_clean != "–" and int(g_clean) < int(d_clean) and g_lost:
+        text += (f" TPM-G alarms earlier on the clean disk (frame {g_clean} against {d_clean}): "
+                 "the G layer normalises by max|Ce| and amplifies up to C_ω times; it loses "
+                 f"the alarm at k = {', '.join(map(str, g_lost))}.")
+    return [text, ""]

@@ -5,9 +5,10 @@ a looming black disk (1 → 40 px, exponential growth, its edge moving at a mean
 30 px/s), a 20 px black disk translating left to right at loom-like speed (mean 10, 20,
 30 px/s) and four 5 px disks leaving the centre at constant 10, 20, 30 px/s, each on
 backgrounds I_b = 1, 0.75, 0.5, 0.25 — 12 looming and 24 translating sequences at 30 fps.
-A looming sequence is detected when the model alarms before the disk stops growing; any
-alarm on a translating sequence is a false alarm.  D_R = detections / looming sequences,
-F_A = false alarms / translating sequences (thesis eq. 3.29–3.30).
+A looming sequence is detected when the model alarms while the disk grows (before it stops
+growing); an alarm before the disk starts to grow, on the static leading frames, is a false
+alarm of that looming sequence; any alarm on a translating sequence is a false alarm.
+D_R = detections / looming sequences, F_A = false alarms / sequences (thesis eq. 3.29–3.30).
 """
 
 from __future__ import annotations
@@ -32,10 +33,19 @@ def _events(options):
     return table_3_2_events(SPEEDS, BACKGROUNDS, width=size(options)[1])
 
 
+LEADING = 5  # the looming stimulus' default leading_frames: the disk does not move before
+
+
 def _end_of_growth(event) -> int:
     """The last frame in which a looming disk still grows (the 'collision')."""
-    leading = 5  # the stimulus' default leading_frames
-    return leading + max(2, round(FPS * event.overrides["approach_time"])) - 1
+    return LEADING + max(2, round(FPS * event.overrides["approach_time"])) - 1
+
+
+def looming_verdict(alarm: int | None, end_of_growth: int) -> str:
+    """TP: first alarm while the disk grows; FP: first alarm before it moves; FN: neither."""
+    if alarm is None or alarm > end_of_growth:
+        return "FN"
+    return "FP" if alarm < LEADING else "TP"
 
 
 def run(options) -> Section:
@@ -48,7 +58,7 @@ def run(options) -> Section:
             result = run_model(label, frames, FPS, options)
             alarm = result.alarm_frame
             if event.looming:
-                verdict = "TP" if alarm is not None and alarm <= _end_of_growth(event) else "FN"
+                verdict = looming_verdict(alarm, _end_of_growth(event))
             else:
                 verdict = "FP" if alarm is not None else "TN"
             detail.append({"event": event.kind, "speed_px_s": event.speed,
@@ -64,15 +74,17 @@ def run(options) -> Section:
         looming = [d for d in mine if d["event"] == "looming"]
         translating = [d for d in mine if d["event"] != "looming"]
         d_r = sum(d["verdict"] == "TP" for d in looming) / len(looming)
+        f_a_looming = sum(d["verdict"] == "FP" for d in looming) / len(looming)
         f_a = sum(d["verdict"] == "FP" for d in translating) / len(translating)
         thesis = THESIS.get(label)
         summary.append({
             "model": label,
             "looming D_R": thesis_vs_measured(thesis[0], f"{d_r:.2f}") if thesis else f"{d_r:.2f}",
-            "looming F_A": thesis_vs_measured(thesis[1], "0.00") if thesis else "0.00",
+            "looming F_A": (thesis_vs_measured(thesis[1], f"{f_a_looming:.2f}") if thesis
+                            else f"{f_a_looming:.2f}"),
             "translating D_R": "N/A",
             "translating F_A": thesis_vs_measured(thesis[2], f"{f_a:.2f}") if thesis else f"{f_a:.2f}",
-            "D_R": d_r, "F_A": f_a,
+            "D_R": d_r, "F_A": f_a, "looming_F_A": f_a_looming,
             "single-disk F_A": _rate(translating, "translating"),
             "four-disk F_A": _rate(translating, "diverging"),
         })

@@ -15,7 +15,8 @@ import numpy as np
 from ..crash import Outcome, load_clips, summarize_outcomes
 from ..media import open_source
 from . import Section, markdown_table
-from ._chapter3 import COLOURS, MODELS, figure, frame_text, png, run_model, thesis_note
+from ._chapter3 import (COLOURS, MODELS, beta_n_cell, figure, frame_text, png, run_model, size,
+                        model, spike_threshold, thesis_note)
 
 TITLE = "Real crash clips: D_R, F_A, accuracy and balanced accuracy per model"
 
@@ -97,7 +98,7 @@ def run(options) -> Section:
         markdown_table(per_clip, ["clip", "collision", "light", "frames", "repeated frames"] + models),
         "**Why the models fail on real clips (as measured):**",
         "",
-        *_explanations(per_clip, models),
+        *_explanations(per_clip, models, size(options)),
         "",
         "![crash clips measured](crash_clips.png)",
     ]
@@ -131,12 +132,11 @@ def _diagnostics(label, result):
 
 
 def _ffi_enabled(label):
-    from ._chapter3 import model
     node = model(label).nodes.get("ffi")
     return bool(node is not None and node.params.enabled)
 
 
-def _explanations(rows, models):
+def _explanations(rows, models, frame_size):
     lines = []
     total_frames = sum(r["frames"] for r in rows)
     for label in models:
@@ -154,10 +154,16 @@ def _explanations(rows, models):
         if f"{label} frames C_min>1" in rows[0]:
             frac = sum(r[f"{label} frames C_min>1"] for r in rows) / total_frames
             med = float(np.median([r[f"{label} median C_min/C_max"] for r in rows]))
-            parts.append(f"Ego-motion excites ON and OFF together: C_min > 1 in {frac:.0%} of all "
-                         f"frames (median C_min/C_max {med:.2f}), so eq. 3.22 takes the ratio "
-                         "branch MP = C_max/C_min − 1, a few units against β·n_cell = 3072, and "
-                         "the NMP stays near 0.")
+            if frac > 0:
+                scale = beta_n_cell(label, frame_size)
+                ratio_mp = 1 / med - 1 if med > 0 else float("inf")
+                text = (f"ON and OFF are excited together: C_min > 1 in {frac:.0%} of all frames "
+                        f"(median C_min/C_max {med:.2f}), where eq. 3.22 takes the ratio branch "
+                        f"MP = C_max/C_min − 1 ≈ {ratio_mp:.3g} against β·n_cell = {scale:g}")
+                threshold = spike_threshold(label)
+                if threshold is not None and peak < threshold:
+                    text += f", and the NMP stays below the spike threshold {threshold:g}"
+                parts.append(text + ".")
         if f"{label} FFI-inhibited frames" in rows[0]:
             frac = sum(r[f"{label} FFI-inhibited frames"] for r in rows) / total_frames
             last = sum(r[f"{label} FFI-inhibited, last quarter"] for r in rows if r["collision"])
@@ -172,10 +178,11 @@ def _explanations(rows, models):
             parts.append(text)
         if label == "TCM2":
             repeats = sum(r["repeated frames"] for r in rows) / total_frames
-            parts.append(f"Its alarm needs ≥ 5 spikes accumulated over consecutive spiking "
-                         f"frames; {repeats:.0%} of the frames repeat the previous one (as encoded in "
-                         "the clips), and each repeat is a spikeless frame that "
-                         "resets the count; spike-frequency adaptation also decays K̂ while κ "
-                         "stays saturated.")
+            if repeats > 0:
+                n_alarm = model(label).nodes["alarm"].params.n_alarm
+                parts.append(f"Its alarm needs ≥ {n_alarm:g} spikes accumulated over consecutive spiking "
+                             f"frames; {repeats:.0%} of the frames repeat the previous one (as "
+                             "encoded in the clips), and each repeat is a spikeless frame that "
+                             "resets the count.")
         lines.append(" ".join(parts))
     return lines

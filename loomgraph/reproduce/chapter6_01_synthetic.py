@@ -28,11 +28,40 @@ def verdict(motion: str, alarm: int | None, frames: int) -> str:
     return "timely" if alarm >= frames / 2 else "premature"
 
 
+def _why_the_uniform_background_fails(rows, models, frame_size) -> list[str]:
+    """The explanation of the dim-light model's failures on the uniform background, printed
+    only when they are measured, with β · n_cell computed from its graph at the run's size."""
+    label = next((k for k, v in models.items() if v == "dim_light_lgmd"), None)
+    if label is None:
+        return []
+    failed = [r for r in rows if "uniform" in r["stimulus"]
+              and r[f"{label} verdict"] in ("premature", "false alarm")]
+    textured_ok = [r for r in rows if "uniform" not in r["stimulus"]
+                   and r[f"{label} verdict"] in ("timely", "no alarm")]
+    if not failed:
+        return []
+    node = graph("dim_light_lgmd").nodes
+    height, width = frame_size
+    scale = float(node["nmp"].params.beta) * height * width
+    threshold = float(node["spiking"].params.threshold)
+    text = (f"{label} alarms too early or falsely on {len(failed)} of the uniform-background "
+            "sequences. There the darkest and brightest pixels of a frame are shot-noise "
+            "extremes, so the L layer's min–max rescaling (eq. 6.4) changes its gain every "
+            "frame; the whole frame flickers by more than T_p (6.10), the P layer passes it, "
+            f"and MP = {-np.log(1 - threshold) * scale:.0f} (β · n_cell = {scale:g}) already "
+            f"pushes NMP (6.23) over {threshold:g}.")
+    if textured_ok:
+        text += (f" On the textured background, where the extremes are pinned, it is right on "
+                 f"{len(textured_ok)} sequence(s).")
+    return [text, ""]
+
+
 def run(options) -> Section:
     models = {k: v for k, v in CH6_MODELS.items() if has_graph(v)}
     rows, curves = [], {}
     for motion, bg, level, frames in chapter6_stimuli(options):
         row = {"stimulus": f"{motion}, {bg} background", "light": level, "frames": len(frames)}
+        frame_size = frames.shape[1:3]
         for label, stem in models.items():
             result = graph(stem).run(frames, fps=FPS, size=frames.shape[1:])
             row[f"{label} alarm"] = frame_text(result.alarm_frame)
@@ -74,12 +103,7 @@ def run(options) -> Section:
         + "; ".join(f"{s['model']}: timely on {s['looming timely']} looming, false alarms on "
                     f"{s['translating false alarms']} translating" for s in summary) + ".",
         "",
-        "Why the uniform background fails: there the darkest and brightest pixels of a frame "
-        "are shot-noise extremes, so the L layer's min–max rescaling (eq. 6.4) changes its gain "
-        "every frame; the whole frame flickers by more than T_p = 0.2 · mean L̃ (6.10), the P "
-        "layer passes it, and a few dozen cues already push NMP (6.23, β · n_cell = 3072) "
-        "over 0.7. A textured background pins the extremes and the flicker goes.",
-        "",
+        *_why_the_uniform_background_fails(rows, models, frame_size),
         markdown_table(summary),
         markdown_table(rows),
     ]
