@@ -105,25 +105,32 @@ def test_fig_5_7_dark_adaptation_raises_the_rms_contrast_of_dim_gratings():
             assert rms_contrast(enhance_image(img, g)) > 1.5 * rms_contrast(img)
 
 
-@pytest.mark.parametrize("baseline", ["clahe", "hdr", "lime"])
-def test_table_4_2_dark_adaptation_has_a_lower_loe_than(baseline):
-    """Average LOE on two camera-darkened photographs (dark and very dark), at 1/4 size.
+ENHANCERS = ("clahe", "hdr", "lime", "bimef", "tanaka")
 
-    BIMEF comes close (see `loomgraph reproduce chapter4`); at full size the dark
-    adaptation has the lowest average of all the methods.
-    """
+
+def _average_loe(stem):
+    """Average LOE over two camera-darkened photographs, dark and very dark, at their own
+    size (astronaut 512 × 512, coffee 400 × 600)."""
     from loomgraph.reproduce._dim_light import darkened_photo, photo
-    if not (GRAPHS / f"enhance_{baseline}.yaml").exists():
-        pytest.skip(f"graphs/enhance_{baseline}.yaml is not there")
-    other = graph(f"enhance_{baseline}")
-    ours, theirs = [], []
-    for name in ("astronaut", "coffee"):
-        ref = cv2.resize(photo(name), None, fx=0.25, fy=0.25, interpolation=cv2.INTER_AREA)
-        for condition in ("dark", "very dark"):
-            dark = darkened_photo(name, condition, scale=0.25)
-            ours.append(loe(enhance_image(dark), ref))
-            theirs.append(loe(enhance_image(dark, other), ref))
-    assert np.mean(ours) < np.mean(theirs)
+    scores = [loe(enhance_image(darkened_photo(name, condition), graph(stem)), photo(name))
+              for name in ("astronaut", "coffee") for condition in ("dark", "very dark")]
+    return float(np.mean(scores))
+
+
+@pytest.fixture(scope="module")
+def dark_adaptation_loe():
+    return _average_loe("dark_adaptation")
+
+
+@pytest.mark.parametrize("baseline", ENHANCERS)
+def test_table_4_2_dark_adaptation_has_the_lowest_loe_of_the_six_methods(dark_adaptation_loe,
+                                                                         baseline):
+    """Table 4.2: the lowest average LOE of the six methods.  Measured (LOE / 10³, seed 0):
+    dark adaptation 0.97, BIMEF 1.12, Tanaka 1.17, CLAHE 1.42, LIME 1.49, HDR 2.51; the
+    margin is reported on failure.  A missing graph file fails."""
+    theirs = _average_loe(f"enhance_{baseline}")
+    assert dark_adaptation_loe < theirs, (
+        f"LOE dark adaptation {dark_adaptation_loe:.0f} vs {baseline} {theirs:.0f}")
 
 
 # --------------------------------------------------------------------------- DLMCE
@@ -172,47 +179,93 @@ def test_table_5_2_dlmce_finds_more_true_cues_than_temporal_differencing(cue_sco
     assert dlmce.n_cues > td.n_cues
 
 
-def test_dlmce_motion_cues_lie_in_zero_one():
-    frames = darken_and_record(generate("translating", size=(24, 32), fps=FPS), peak=25,
-                               photons=25, seed=0)
-    m = graph("dlmce").run(frames, fps=FPS, size=(24, 32)).outputs["m"]
-    assert set(np.unique(np.round(3 * m)).tolist()) <= {0.0, 1.0, 2.0, 3.0}
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_dlmce_cues_lie_on_the_moving_disk_and_a_still_dim_scene_gives_none(seed):
+    """Chapter 5: DLMCE enhances motion cues, not the camera noise of a dim scene.  On a dim
+    (peak 25, 25 photo-electrons) textured scene with a translating disk, at least 95 % of
+    the cues (M > 0) lie on the ground-truth motion (measured 98.3–98.4 % for seeds 0–2);
+    the same scene held still raises under 2 % as many cues once the low-pass has settled
+    (frame 10 on; measured 61 against about 12 000 for seed 0)."""
+    moving = generate("translating", {"background_texture": "brick"}, size=SIZE, fps=FPS)
+    still = np.repeat(moving[:1], len(moving), axis=0)
+    dlmce = graph("dlmce")
+    m = dlmce.run(darken_and_record(moving, peak=25, photons=25, seed=seed), fps=FPS).outputs["m"]
+    truth = motion_ground_truth(moving, window=5)
+    on_truth = np.count_nonzero((m > 0) & truth) / np.count_nonzero(m > 0)
+    assert on_truth >= 0.95, f"{on_truth:.3f} of the cues on the moving disk"
+    m_still = dlmce.run(darken_and_record(still, peak=25, photons=25, seed=seed),
+                        fps=FPS).outputs["m"]
+    still_cues, moving_cues = np.count_nonzero(m_still[10:]), np.count_nonzero(m[10:])
+    assert still_cues < 0.02 * moving_cues, f"{still_cues} still vs {moving_cues} moving cues"
 
 
 # --------------------------------------------------------------------------- chapter 6
 
 
-@pytest.fixture(scope="module")
-def dim_looming():
+DIM_SEEDS = (11, 1, 2)
+
+
+@pytest.fixture(scope="module", params=DIM_SEEDS, ids=lambda seed: f"seed{seed}")
+def dim_looming(request):
     """A black disk looming on a brick wall, 200 frames at 120 fps, very dim (peak 25),
-    recorded with one photo-electron per grey level."""
+    recorded with one photo-electron per grey level, for several camera-noise seeds."""
     normal = generate("looming", {"background_texture": "brick", "approach_frames": 195},
                       size=SIZE, fps=FPS)
-    return darken_and_record(normal, peak=25, photons=25, seed=11)
+    return darken_and_record(normal, peak=25, photons=25, seed=request.param)
+
+
+def synthetic_verdict(stem, frames):
+    """The verdict of reproduce chapter6_01 (timely: the first alarm in the second half)."""
+    from loomgraph.reproduce.chapter6_01_synthetic import verdict
+    alarm = graph(stem).run(frames, fps=FPS).alarm_frame
+    return verdict("looming", alarm, len(frames)), alarm
 
 
 def test_chapter_6_dim_light_model_alarms_on_dim_looming_disks(dim_looming):
-    r = graph("dim_light_lgmd").run(dim_looming, fps=FPS)
-    assert r.alarm_frame is not None
-    assert r.alarm_frame >= len(dim_looming) / 2        # in the second half of the approach
+    """Measured: alarm frames 168, 171, 167 of 200 for seeds 11, 1, 2."""
+    assert synthetic_verdict("dim_light_lgmd", dim_looming)[0] == "timely"
 
 
 def test_chapter_6_yue_rind_responds_little_to_dim_looming(dim_looming):
-    if not (GRAPHS / "yue_rind_2006.yaml").exists():
-        pytest.skip("graphs/yue_rind_2006.yaml is not there")
-    assert graph("yue_rind_2006").run(dim_looming, fps=FPS).alarm_frame is None
+    """A missing graph file fails (no skip)."""
+    assert synthetic_verdict("yue_rind_2006", dim_looming)[0] == "missed"
 
 
 def test_chapter_6_rind_bramwell_gives_no_timely_alarm_on_dim_looming(dim_looming):
-    if not (GRAPHS / "rind_bramwell.yaml").exists():
-        pytest.skip("graphs/rind_bramwell.yaml is not there")
-    alarm = graph("rind_bramwell").run(dim_looming, fps=FPS).alarm_frame
-    assert alarm is None or alarm < len(dim_looming) / 2
+    """Thesis: Rind's model does not tend to zero but gives no timely alarm.  Measured: it
+    alarms prematurely, at frame 4 of 200 for every seed (the verdict, not just "not
+    timely", is asserted)."""
+    assert synthetic_verdict("rind_bramwell", dim_looming)[0] == "premature"
 
 
-def test_chapter_6_dim_light_model_alarms_on_the_night_collision_clip(crash_dir):
-    """c01 (night, collision): the model alarms, as on the thesis' dim clips.  Under the crash
-    folder's rule the alarm is premature (ego-motion; see reproduce chapter6)."""
+def contact_frame(crash_dir, clip):
+    import csv
+    with (crash_dir / "labels.csv").open(newline="") as fh:
+        return int(next(r for r in csv.DictReader(fh) if r["clip"] == clip)["contact_frame"])
+
+
+def test_chapter_6_dim_light_model_alarms_in_time_on_the_night_collision_clip(crash_dir):
+    """c01 (night, collision): the thesis' model alarms in time on dim clips.  Asserted under
+    the clip folder's timely rule (first alarm in [contact_frame − 60, contact_frame + 5]).
+    Measured: first alarm at frame 7 of 91, contact frame 66, window [6, 71] — one frame
+    inside it (under the older second-half rule it is premature)."""
     from loomgraph.media import open_source
     r = graph("dim_light_lgmd").run(open_source(crash_dir / "c01.mp4"))
-    assert r.alarm_frame is not None
+    contact = contact_frame(crash_dir, "c01")
+    assert r.alarm_frame is not None and contact - 60 <= r.alarm_frame <= contact + 5, (
+        f"first alarm {r.alarm_frame} of {r.frames}, contact frame {contact}")
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "measured: on a dim (peak 25, 25 photo-electrons) translating disk over a uniform "
+    "background the dim-light model alarms at frame 5 (seeds 0 and 1) and 87 (seed 2) of 183, "
+    "peak NMP over frames 0-9 0.998, 0.984, 0.843; on the brick background at frames 89, 89, "
+    "84. Not fixed: the cause is in the thesis model itself (reproduce chapter6_01 traces the "
+    "uniform-background case to the L layer's per-frame min-max rescaling, eq. 6.4)"))
+@pytest.mark.parametrize("seed", [0, 1])
+def test_chapter_6_dim_light_model_does_not_alarm_on_a_dim_translating_disk(seed):
+    frames = darken_and_record(generate("translating", size=SIZE, fps=FPS), peak=25,
+                               photons=25, seed=seed)
+    r = graph("dim_light_lgmd").run(frames, fps=FPS)
+    assert r.alarm_frame is None, (f"alarm at frame {r.alarm_frame} of {len(frames)}, "
+                                   f"peak NMP over frames 0-9 {r.outputs['nmp'][:10].max():.3f}")
