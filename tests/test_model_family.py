@@ -6,7 +6,7 @@ import pytest
 
 import loomgraph
 from loomgraph.stimuli import generate
-from loomgraph.stimuli.events import translating_event
+from loomgraph.stimuli.events import BACKGROUNDS, SPEEDS, looming_event, translating_event
 
 from .conftest import GRAPHS
 
@@ -24,13 +24,65 @@ def alarm(models, name, frames, fps=30):
 
 # --------------------------------------------------------------------------- looming
 
-@pytest.mark.parametrize("name", ["yue_rind_2006", "fu_2018"])
-@pytest.mark.parametrize("object_lum, background_lum", [(0, 255), (0, 191), (255, 0)])
-def test_tcm1_and_tcm2_alarm_on_looming(models, name, object_lum, background_lum):
-    """Table 3.2: TCM1 and TCM2 detect the looming disk (D_R = 1): they alarm while the disk
-    still grows (the stimulus ends at the last growth frame, 40 px)."""
-    frames = generate("looming", {"object_lum": object_lum, "background_lum": background_lum})
-    assert alarm(models, name, frames) is not None
+def table_3_2_looms():
+    """Every Table 3.2 looming event (10, 20, 30 px/s on I_b 1, 0.75, 0.5, 0.25, a black
+    disk) and its opposite polarity (a white disk on the mirrored dark background)."""
+    for background in BACKGROUNDS:
+        for speed in SPEEDS:
+            dark = looming_event(speed, background).overrides
+            light = {**dark, "object_lum": 255, "background_lum": 255 - dark["background_lum"]}
+            for polarity, overrides in (("dark", dark), ("light", light)):
+                yield pytest.param(overrides, id=f"{polarity}-{speed}px_s-bg{overrides['background_lum']:.0f}")
+
+
+def end_of_growth(overrides, fps=30):
+    return 5 + max(2, round(fps * overrides["approach_time"])) - 1   # 5 leading static frames
+
+
+def assert_alarms_while_the_disk_grows(models, name, overrides):
+    frames = generate("looming", overrides)
+    result = models[name].run(frames, fps=30)
+    last = end_of_growth(overrides)
+    assert result.alarm_frame is not None, (
+        f"{name}: no alarm; peak NMP {result.outputs['nmp'].max():.3f}, last growth frame {last}")
+    assert 5 <= result.alarm_frame <= last, f"alarm at {result.alarm_frame}, growth ends at {last}"
+    return last - result.alarm_frame                                  # the margin in frames
+
+
+@pytest.mark.parametrize("overrides", table_3_2_looms())
+def test_tcm1_alarms_on_every_looming_disk(models, overrides):
+    """Table 3.2: TCM1 detects every looming disk (D_R = 1), dark or light, on every
+    background.  Measured margin (last growth frame − alarm frame): 12 frames at 10 px/s on
+    I_b 1 down to 1 frame at 10 px/s on I_b 0.25 (docs/fidelity.md lists every alarm)."""
+    assert_alarms_while_the_disk_grows(models, "yue_rind_2006", overrides)
+
+
+#: measured (docs/fidelity.md): TCM2 as MODELS.md reads Fu 2018 alarms on 9 of the 24 looms;
+#: the authors' own C# reading (LGMDs.cs) on 1.  Both miss what the thesis reports.
+TCM2_MISSES = {"light-10px_s-bg0", "dark-10px_s-bg191", "light-10px_s-bg64", "light-20px_s-bg64",
+               "dark-10px_s-bg128", "light-10px_s-bg127", "dark-20px_s-bg128",
+               "light-20px_s-bg127", "light-30px_s-bg127", "dark-10px_s-bg64",
+               "light-10px_s-bg191", "dark-20px_s-bg64", "light-20px_s-bg191",
+               "dark-30px_s-bg64", "light-30px_s-bg191"}
+
+
+def _tcm2_looms():
+    for case in table_3_2_looms():
+        if case.id in TCM2_MISSES:
+            yield pytest.param(*case.values, id=case.id, marks=pytest.mark.xfail(strict=True, reason=(
+                "measured: TCM2 (MODELS.md D6, Fu's constants) accumulates only 0 to 4 of the 5 "
+                "spikes before the disk stops growing at 40 px; the sigmoid over "
+                "n_cell needs MP ≥ 1.47 · n_cell for one spike, which a low-contrast or slow "
+                "disk reaches only in its last frames (docs/fidelity.md)")))
+        else:
+            yield case
+
+
+@pytest.mark.parametrize("overrides", _tcm2_looms())
+def test_tcm2_alarms_on_every_looming_disk(models, overrides):
+    """Table 3.2: TCM2 detects every looming disk (D_R = 1).  It does so on the high-contrast
+    dark disks and on some light ones; the misses are strict xfails with the measurement."""
+    assert_alarms_while_the_disk_grows(models, "fu_2018", overrides)
 
 
 @pytest.mark.parametrize("name", ["tpm_g", "rind_bramwell"])
