@@ -242,3 +242,19 @@ def test_fu_2018_reuses_tpm_photoreceptor_as_a_plain_change(models):
 def test_every_model_exposes_the_collision_outputs(models, name):
     """DESIGN.md: collision graphs expose nmp, spike and alarm."""
     assert {"nmp", "spike", "alarm"} <= set(models[name].outputs)
+
+
+def test_tpm_g_before_log_differs_from_tpm_g_only_in_where_g_sits(models):
+    """docs/fidelity.md: the [choice] of where Fig. 2.8 puts the G layer.  graphs/
+    tpm_g_before_log.yaml runs D3 → G → D4 in each channel; the layers and parameters are
+    TPM-G's.  Measured on pixel noise k = 10 (Fig. 3.9): with G before D4 the alarm survives
+    (frame 27; clean 26), with G after D4 it is lost (clean 20)."""
+    before = loomgraph.load(GRAPHS / "tpm_g_before_log.yaml")
+    tpm_g = models["tpm_g"]
+    assert set(before.nodes) == set(tpm_g.nodes)
+    for name in tpm_g.nodes:
+        assert before.nodes[name].layer is tpm_g.nodes[name].layer
+        assert before.nodes[name].params == tpm_g.nodes[name].params, name
+    noisy = generate("noisy_looming", {"k": 10})
+    assert alarm(models, "tpm_g", noisy) is None
+    assert before.run(noisy, fps=30).alarm_frame is not None
