@@ -3,6 +3,8 @@
 # MODELS.md §5:
 #   R1 (n_p = 1, the plain change) → A2 → D6 → B2 Σ|G| → B3 sigmoid → B4 SFA
 #   → spikes → B6 (Fu: accumulated count ≥ 5, reset by a spikeless frame), B7 on.
+# The authors' C# reading (LGMDs.cs) is `summation.taps: lowpass` and
+# `summation.off_inhibition: current`; docs/fidelity.md measures both readings.
 loomgraph: 1
 name: fu_2018
 description: Fu et al. 2018 ON/OFF LGMD1 model with spike-frequency adaptation (TCM2, Fig. 2.7)

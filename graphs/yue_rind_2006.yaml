@@ -2,6 +2,9 @@
 # "comparative model 1" of chapter 3).  MODELS.md §5:
 #   R2 → E = P, D2 (W8, delay 1) → D3 E − W_I·LI → D5 G → B2 Σ|G|
 #   → B3 sigmoid → B5 (0.8) → B6 (4 of 5), B7 on.
+# The 2006 paper's values; the authors' MATLAB LGMD.m reading is
+# `photoreceptor.n_p: 2, photoreceptor.mu: 0, photoreceptor.start: 2, grouping.c_de: 0.15`
+# (docs/fidelity.md).
 loomgraph: 1
 name: yue_rind_2006
 description: Yue & Rind 2006 LGMD1 model with the G layer (TCM1, thesis Fig. 2.6)

@@ -136,3 +136,17 @@ def test_noise_explanation_follows_the_measurement(tmp_path):
     lost = " ".join(_why_tpm_loses_the_alarm(by(1.29), (0, 50), ["28", "–"], ["20", "–"], options))
     assert "k = 50" in lost and "1.29" in lost and "β · n_cell = 3072" in lost
     assert "frame 20 against 28" in lost
+
+
+def test_uniform_background_explanation_follows_the_measurement():
+    """chapter6_01 explains the uniform-background failure only when it is measured, with
+    β·n_cell of dim_light_lgmd.yaml at the run's frame size."""
+    from loomgraph.reproduce.chapter6_01_synthetic import _why_the_uniform_background_fails
+    models = {"dim-light LGMD1": "dim_light_lgmd"}
+
+    def rows(verdict):
+        return [{"stimulus": "looming, uniform background", "dim-light LGMD1 verdict": verdict},
+                {"stimulus": "looming, brick background", "dim-light LGMD1 verdict": "timely"}]
+    assert _why_the_uniform_background_fails(rows("timely"), models, (96, 128)) == []
+    text = " ".join(_why_the_uniform_background_fails(rows("premature"), models, (48, 64)))
+    assert "β · n_cell = 768" in text and "1 of the uniform-background" in text
