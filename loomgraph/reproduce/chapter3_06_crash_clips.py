@@ -180,8 +180,8 @@ def _explanations(rows, models, frame_size):
             repeats = sum(r["repeated frames"] for r in rows) / total_frames
             if repeats > 0:
                 n_alarm = model(label).nodes["alarm"].params.n_alarm
-                parts.append(f"Its alarm needs ≥ {n_alarm:g} spikes accumulated over consecutive spiking "
-                             f"frames; {repeats:.0%} of the frames repeat the previous one (as "
+                parts.append(f"Its alarm needs ≥ {n_alarm:g} spikes accumulated over consecutive "
+                             f"spiking frames; {repeats:.0%} of the frames repeat the previous one (as "
                              "encoded in the clips), and each repeat is a spikeless frame that "
                              "resets the count.")
         lines.append(" ".join(parts))
