@@ -238,22 +238,19 @@ def test_chapter_6_rind_bramwell_gives_no_timely_alarm_on_dim_looming(dim_loomin
     assert synthetic_verdict("rind_bramwell", dim_looming)[0] == "premature"
 
 
-def contact_frame(crash_dir, clip):
-    import csv
-    with (crash_dir / "labels.csv").open(newline="") as fh:
-        return int(next(r for r in csv.DictReader(fh) if r["clip"] == clip)["contact_frame"])
-
-
 def test_chapter_6_dim_light_model_alarms_in_time_on_the_night_collision_clip(crash_dir):
     """c01 (night, collision): the thesis' model alarms in time on dim clips.  Asserted under
     the clip folder's timely rule (first alarm in [contact_frame − 60, contact_frame + 5]).
     Measured: first alarm at frame 7 of 91, contact frame 66, window [6, 71] — one frame
     inside it (under the older second-half rule it is premature)."""
+    from loomgraph.crash import load_clips, score
     from loomgraph.media import open_source
-    r = graph("dim_light_lgmd").run(open_source(crash_dir / "c01.mp4"))
-    contact = contact_frame(crash_dir, "c01")
-    assert r.alarm_frame is not None and contact - 60 <= r.alarm_frame <= contact + 5, (
-        f"first alarm {r.alarm_frame} of {r.frames}, contact frame {contact}")
+    clip = next(c for c in load_clips(crash_dir) if c.name == "c01")
+    r = graph("dim_light_lgmd").run(open_source(clip.path))
+    verdict = score(r.alarm_frame, r.frames, clip.collision, contact_frame=clip.contact_frame,
+                    rule="timely")
+    assert verdict == "TP", (f"{verdict}: first alarm {r.alarm_frame} of {r.frames}, contact "
+                             f"frame {clip.contact_frame}")
 
 
 @pytest.mark.xfail(strict=True, reason=(
