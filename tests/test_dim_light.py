@@ -4,7 +4,6 @@ Exactness against MODELS.md R3 and every thesis behaviour of MODELS.md §6 for t
 named tests.  The measured numbers themselves are in `loomgraph reproduce chapter4|5|6`.
 """
 
-import cv2
 import numpy as np
 import pytest
 
