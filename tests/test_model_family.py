@@ -258,3 +258,34 @@ def test_tpm_g_before_log_differs_from_tpm_g_only_in_where_g_sits(models):
     noisy = generate("noisy_looming", {"k": 10})
     assert alarm(models, "tpm_g", noisy) is None
     assert before.run(noisy, fps=30).alarm_frame is not None
+
+
+def _looms_detected(graph):
+    hits = 0
+    for case in table_3_2_looms():
+        (overrides,) = case.values
+        alarm_frame = graph.run(generate("looming", overrides), fps=30).alarm_frame
+        hits += alarm_frame is not None and 5 <= alarm_frame <= end_of_growth(overrides)
+    return hits
+
+
+def test_fu_lgmds_cs_is_fu_2018_with_the_code_choices(models):
+    """graphs/fu_2018_lgmds_cs.yaml is TCM2 as Fu's LGMDs.cs reads it: the same layers, the
+    [choice] parameters of docs/fidelity.md set, the FFI on the current change with its own
+    past, and the FFI veto fed to the adaptation."""
+    code, fu = loomgraph.load(GRAPHS / "fu_2018_lgmds_cs.yaml"), models["fu_2018"]
+    assert layers_of(code) == layers_of(fu)
+    changed = {name for name in fu.nodes if code.nodes[name].params != fu.nodes[name].params}
+    assert changed == {"summation", "ffi"}
+    assert code.nodes["summation"].params.taps == "lowpass"
+    assert code.nodes["summation"].params.off_inhibition == "current"
+    assert code.nodes["ffi"].params.tau == 90 and code.nodes["ffi"].params.inclusive
+
+
+def test_the_authors_code_detects_fewer_looms_than_models_md_reading(models):
+    """docs/fidelity.md: on the 24 looms (Table 3.2, dark and light), MODELS.md's reading of
+    TCM2 detects 9, the authors' LGMDs.cs reading 1 (the white disk on black at 30 px/s) —
+    neither reaches the thesis' D_R = 1, and the code is the further from it."""
+    code = _looms_detected(loomgraph.load(GRAPHS / "fu_2018_lgmds_cs.yaml"))
+    spec = _looms_detected(models["fu_2018"])
+    assert code < spec < 24, f"LGMDs.cs reading {code}, MODELS.md reading {spec} of 24"
