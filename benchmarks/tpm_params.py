@@ -98,7 +98,10 @@ def tpm_params(graph, context) -> TPMParams:
     (spike_threshold,) = const("spiking")
     (n_sp,) = const("alarm")
     n_ts = int(graph.nodes["alarm"].params.n_ts)
-    n_cell, ffi_threshold, ffi_enabled = const("ffi")
+    n_cell, ffi_threshold, ffi_enabled, ffi_share, ffi_inclusive = const("ffi")
+    if ffi_share != 1.0 or ffi_inclusive:
+        raise ParameterError(f"graph {graph.name!r}: the TPM yardsticks implement the unsmoothed "
+                             "FFI with '>' (ffi.tau: 0, ffi.inclusive: false)")
     return TPMParams(weights=np.ascontiguousarray(weights, np.float32), mean9=mean9,
                      delta_c=np.float32(delta_c), t_c=np.float32(t_c), ring=ring,
                      w_i=np.float32(w_i), rectify=bool(rectify), lam=np.float32(lam),
