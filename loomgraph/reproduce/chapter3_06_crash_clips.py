@@ -2,17 +2,24 @@
 
 Not a thesis table: the thesis' own real sequences (Table 3.3) are not public, so chapter 3's
 real-data comparison is run on the public crash-clip set in ``../shared/data/crash``
-(nine collisions, three near misses or normal driving, 30 fps) under that folder's scoring
-rule: a collision clip is detected when the first alarm falls in the second half of the
-clip (an earlier alarm is premature and a miss); any alarm on a no-collision clip is a
-false alarm (``loomgraph.crash``).  Every model runs at the thesis' 96 × 128 px.
+(nine collisions, three near misses or normal driving, 30 fps), scored by both of
+``loomgraph.crash``'s rules:
+
+* **timely** (the default, that folder's README): a collision clip is detected when the first
+  alarm falls in ``[contact − 60, contact + 5]``; earlier is premature, later is late;
+* **second_half**: a collision clip is detected when the first alarm falls in the second half of
+  the clip; earlier is premature.
+
+Under both, any alarm on a no-collision clip is a false alarm.  Every model runs at the thesis'
+96 × 128 px.  Beside the thesis models the section runs ``graphs/collision.yaml``, the
+recommended detector for real video, which is *not* the thesis' model.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..crash import Outcome, load_clips, summarize_outcomes
+from ..crash import TIMELY_AFTER, TIMELY_BEFORE, Outcome, load_clips, summarize_outcomes
 from ..media import open_source
 from . import Section, markdown_table
 from ._chapter3 import (COLOURS, MODELS, beta_n_cell, figure, frame_text, png, run_model, size,
@@ -22,6 +29,9 @@ TITLE = "Real crash clips: D_R, F_A, accuracy and balanced accuracy per model"
 
 #: thesis Table 3.3 (its own real sequences): model -> (D_R, F_A)
 THESIS_REAL = {"TPM": (1, 0), "TCM1": (1, 1), "TCM2": (1, 1)}
+
+#: the recommended graph for real video, run beside the thesis models (not a thesis model)
+RECOMMENDED = "collision"
 
 
 def _clips(options):
@@ -39,71 +49,105 @@ def _frames(clip, options):
 
 def run(options) -> Section:
     clips = _clips(options)
-    models = ["TPM", "TCM1"] if options.quick else list(MODELS)
+    models = ["TPM", "TCM1"] if options.quick else list(MODELS) + [RECOMMENDED]
     outcomes = {label: [] for label in models}
     per_clip, curves = [], {}
     for clip in clips:
         frames, fps = _frames(clip, options)
         row = {"clip": clip.name, "collision": int(clip.collision), "light": clip.light,
-               "frames": len(frames), "repeated frames": _repeated_frames(frames)}
+               "frames": len(frames), "contact": frame_text(clip.contact_frame),
+               "repeated frames": _repeated_frames(frames)}
         for label in models:
             result = run_model(label, frames, fps, options)
             outcome = Outcome(clip, result.frames, result.alarm_frame)
             outcomes[label].append(outcome)
             nmp = result.outputs["nmp"]
-            row[f"{label}"] = f"{frame_text(result.alarm_frame)} {outcome.verdict}"
+            row[label] = (f"{frame_text(result.alarm_frame)} {outcome.verdict} / "
+                          f"{outcome.under('second_half').verdict}")
             row[f"{label} peak NMP"] = float(nmp.max())
-            diagnostics = _diagnostics(label, result)
-            for key, value in diagnostics.items():
+            for key, value in _diagnostics(label, result).items():
                 row[f"{label} {key}"] = value
-            curves[(clip.name, label)] = nmp
+            curves[(clip.name, label)] = (nmp, result.alarm_frame)
         per_clip.append(row)
 
-    summary = []
-    for label in models:
-        s = summarize_outcomes(outcomes[label])
-        thesis = THESIS_REAL.get(label)
-        premature = sum(o.verdict == "premature" for o in outcomes[label])
-        summary.append({"model": label, "TP": s.tp, "FN (of which premature)": f"{s.fn} ({premature})",
-                        "FP": s.fp, "TN": s.tn, "D_R": s.d_r, "F_A": s.f_a,
-                        "accuracy": s.accuracy, "balanced accuracy": s.balanced_accuracy,
-                        "thesis Table 3.3 (own clips) D_R / F_A":
-                            f"{thesis[0]} / {thesis[1]}" if thesis else "–"})
-
-    fig = figure(14, 2.0 * ((len(clips) + 3) // 4) + 0.8)
-    axes = np.atleast_1d(fig.subplots((len(clips) + 3) // 4, min(4, len(clips)),
-                                      squeeze=False)).ravel()
-    for ax, clip in zip(axes, clips):
-        for label in models:
-            nmp = curves[(clip.name, label)]
-            ax.plot(np.arange(len(nmp)), nmp, color=COLOURS[label], lw=0.9, label=label)
-        ax.axvline(len(curves[(clip.name, models[0])]) / 2, color="k", ls=":", lw=0.7)
-        ax.set_title(f"{clip.name} ({'collision' if clip.collision else 'no collision'}, "
-                     f"{clip.light})", fontsize=8)
-        ax.set_ylim(0, 1.05)
-    axes[0].legend(fontsize=6)
-    for ax in axes[len(clips):]:
-        ax.set_visible(False)
-    thesis_note(fig, "Table 3.3 (the thesis' own indoor clips): TPM D_R 1, F_A 0; TCM1 and TCM2 "
-                     "D_R 1, F_A 1. The dotted line marks half the clip (the scoring rule).")
-
+    summary = [_summary_row(label, outcomes[label]) for label in models]
     text = [
         f"{len(clips)} clips, {len(models)} models at 96 × 128 px, 30 fps. D_R over the "
         "collision clips, F_A over the no-collision clips, accuracy over all "
-        "(eq. 3.32), balanced accuracy = (D_R + 1 − F_A) / 2.",
+        "(eq. 3.32), balanced accuracy = (D_R + 1 − F_A) / 2. TP/FN/FP/TN, D_R, F_A and "
+        "accuracy are under the timely rule; the last column is the balanced accuracy under "
+        f"second_half. `{RECOMMENDED}` is loomgraph's recommended graph for real video, not a "
+        "thesis model.",
         "",
         markdown_table(summary),
-        "**Per clip** (first alarm frame and verdict; premature = alarm in the first half):",
+        "**Per clip** (first alarm frame, then the verdict under timely / second_half; "
+        f"timely: premature = before contact − {TIMELY_BEFORE}, late = after contact + "
+        f"{TIMELY_AFTER}; second_half: premature = in the first half of the clip):",
         "",
-        markdown_table(per_clip, ["clip", "collision", "light", "frames", "repeated frames"] + models),
+        markdown_table(per_clip, ["clip", "collision", "light", "frames", "contact",
+                                  "repeated frames"] + models),
         "**Why the models fail on real clips (as measured):**",
         "",
-        *_explanations(per_clip, models, size(options)),
+        *_explanations(per_clip, [m for m in models if m != RECOMMENDED], size(options)),
         "",
         "![crash clips measured](crash_clips.png)",
     ]
     return Section("\n".join(text), tables={"crash_clips": summary, "crash_clips_per_clip": per_clip},
-                   figures={"crash_clips": png(fig)})
+                   figures={"crash_clips": png(_figure(clips, models, curves))})
+
+
+def _summary_row(label, outcomes):
+    s = summarize_outcomes(outcomes)
+    thesis = THESIS_REAL.get(label)
+    premature = sum(o.verdict == "premature" for o in outcomes)
+    late = sum(o.verdict == "late" for o in outcomes)
+    second = summarize_outcomes([o.under("second_half") for o in outcomes])
+    return {"model": label if label != RECOMMENDED else f"{label} (not the thesis)",
+            "TP": s.tp, "FN (premature, late)": f"{s.fn} ({premature}, {late})",
+            "FP": s.fp, "TN": s.tn, "D_R": s.d_r, "F_A": s.f_a,
+            "accuracy": s.accuracy, "balanced accuracy": s.balanced_accuracy,
+            "balanced accuracy, second_half": second.balanced_accuracy,
+            "thesis Table 3.3 (own clips) D_R / F_A":
+                f"{thesis[0]} / {thesis[1]}" if thesis else "–"}
+
+
+def _figure(clips, models, curves):
+    """One panel per clip: each model's NMP, its spiking threshold, its first alarm (a dot),
+    the timely window around contact (shaded) and half the clip (dotted)."""
+    rows, cols = (len(clips) + 3) // 4, min(4, len(clips))
+    fig = figure(14, 2.2 * rows + 1.0)
+    axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
+    thresholds = {label: spike_threshold(label) for label in models}
+    for ax, clip in zip(axes, clips):
+        n = len(curves[(clip.name, models[0])][0])
+        if clip.contact_frame is not None:
+            ax.axvspan(clip.contact_frame - TIMELY_BEFORE, clip.contact_frame + TIMELY_AFTER,
+                       color="0.9", lw=0)
+            ax.axvline(clip.contact_frame, color="k", lw=0.8)
+        ax.axvline(n / 2, color="k", ls=":", lw=0.7)
+        for label in models:
+            nmp, alarm = curves[(clip.name, label)]
+            colour = COLOURS.get(label, "black")
+            ax.plot(np.arange(n), nmp, color=colour, lw=0.9, label=label)
+            if alarm is not None:
+                ax.plot([alarm], [1.02], "v", color=colour, ms=5, clip_on=False)
+        for value in {t for t in thresholds.values() if t is not None}:
+            ax.axhline(value, color="0.4", ls="--", lw=0.6)
+        ax.set_title(f"{clip.name} ({'collision' if clip.collision else 'no collision'}, "
+                     f"{clip.light})", fontsize=8)
+        ax.set_xlim(0, n - 1)
+        ax.set_ylim(0, 1.05)
+        ax.set_xlabel("frame", fontsize=7)
+        ax.set_ylabel("NMP", fontsize=7)
+        ax.tick_params(labelsize=6)
+    axes[0].legend(fontsize=6, loc="upper left")
+    for ax in axes[len(clips):]:
+        ax.set_visible(False)
+    thesis_note(fig, "Table 3.3 (the thesis' own indoor clips): TPM D_R 1, F_A 0; TCM1 and TCM2 "
+                     "D_R 1, F_A 1. Triangles: each model's first alarm; dashed: spiking "
+                     "threshold; solid: contact; grey band: the timely window; dotted: half the "
+                     "clip (second_half rule).")
+    return fig
 
 
 def _repeated_frames(frames) -> int:
@@ -140,14 +184,16 @@ def _explanations(rows, models, frame_size):
     lines = []
     total_frames = sum(r["frames"] for r in rows)
     for label in models:
-        early = sum(r[label].endswith("premature") for r in rows)
-        missed = sum(r[label].endswith("FN") for r in rows)
-        false = sum(r[label].endswith("FP") for r in rows)
+        timely = [r[label].split()[1] for r in rows]     # "<alarm> <timely> / <second_half>"
+        early = timely.count("premature")
+        missed = timely.count("FN")
+        false = timely.count("FP")
         peak = max(r[f"{label} peak NMP"] for r in rows)
         spiking = sum(r[f"{label} spiking frames"] for r in rows) / total_frames
         positions = [int(r[label].split()[0]) / r["frames"] for r in rows
                      if r[label].split()[0] != "–"]
-        parts = [f"- **{label}**: {missed} collision clip(s) without any alarm, {early} premature, "
+        parts = [f"- **{label}**: {missed} collision clip(s) without any alarm, {early} premature "
+                 "(timely), "
                  f"{false} false alarm(s); largest NMP {peak:.3g}; spikes in {spiking:.0%} of "
                  "all frames" + (f"; first alarms at a median {np.median(positions):.0%} of the "
                                  "clip" if positions else "") + "."]

@@ -133,10 +133,10 @@ def summary_row(record: dict[str, Any], reused: bool = False) -> dict[str, Any]:
 
 @lru_cache(maxsize=32)
 def _graph(data_json: str, file: str):
-    from ..graph import load_document
+    from ..graph import build_graph as build
     from ..registry import default_registry
     from ..yamlfile import Document
-    return load_document(Document(data=json.loads(data_json), file=file, lines={}), default_registry())
+    return build(Document(data=json.loads(data_json), file=file, lines={}), default_registry())
 
 
 def build_graph(payload: dict[str, Any]):

@@ -2,6 +2,7 @@
 
 import csv
 
+import numpy as np
 import pytest
 
 from loomgraph import reproduce
@@ -53,5 +54,33 @@ def test_quick_crash_section_scores_clips(crash_dir, tmp_path, capsys):
     assert code == 0
     rows = list(csv.DictReader((tmp_path / "chapter3" / "crash_clips.csv").open()))
     assert [r["model"] for r in rows] == ["TPM", "TCM1"]
-    assert {"D_R", "F_A", "accuracy", "balanced accuracy"} <= set(rows[0])
+    assert {"D_R", "F_A", "accuracy", "balanced accuracy",
+            "balanced accuracy, second_half"} <= set(rows[0])
+    per_clip = list(csv.DictReader((tmp_path / "chapter3" / "crash_clips_per_clip.csv").open()))
+    collision = next(r for r in per_clip if r["collision"] == "1")
+    assert collision["contact"].isdigit()
+    # each model's cell: the first alarm, then the verdict under timely / second_half
+    alarm, timely, slash, second = collision["TPM"].split()
+    assert slash == "/" and timely in {"TP", "FN", "premature", "late"}
+    assert second in {"TP", "FN", "premature"}
     assert "report:" in capsys.readouterr().out
+
+
+def test_crash_clips_figure_labels_axes_and_marks_threshold_contact_and_alarms(tmp_path):
+    from loomgraph.crash import Clip
+    from loomgraph.reproduce import chapter3_06_crash_clips as section
+    clips = [Clip("a", tmp_path / "a.mp4", True, "day", contact_frame=80),
+             Clip("b", tmp_path / "b.mp4", False, "night")]
+    nmp = np.linspace(0, 1, 100)
+    curves = {("a", "TPM"): (nmp, 70), ("b", "TPM"): (nmp * 0.5, None)}
+    fig = section._figure(clips, ["TPM"], curves)
+    panels = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(panels) == 2
+    for ax in panels:
+        assert ax.get_xlabel() == "frame" and ax.get_ylabel() == "NMP"
+        assert any(line.get_linestyle() == "--" and list(line.get_ydata()) == [0.7, 0.7]
+                   for line in ax.lines)                          # the spiking threshold
+    marks = [line for line in panels[0].lines if line.get_marker() == "v"]
+    assert [list(m.get_xdata()) for m in marks] == [[70]]        # the first alarm
+    assert panels[0].patches                                       # the timely window
+    assert not [line for line in panels[1].lines if line.get_marker() == "v"]
