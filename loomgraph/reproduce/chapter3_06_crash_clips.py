@@ -122,7 +122,7 @@ def _figure(clips, models, curves):
         n = len(curves[(clip.name, models[0])][0])
         if clip.contact_frame is not None:
             ax.axvspan(clip.contact_frame - TIMELY_BEFORE, clip.contact_frame + TIMELY_AFTER,
-                       color="0.9", lw=0)
+                       color="#e6e6e6", lw=0)
             ax.axvline(clip.contact_frame, color="k", lw=0.8)
         ax.axvline(n / 2, color="k", ls=":", lw=0.7)
         for label in models:
@@ -132,7 +132,7 @@ def _figure(clips, models, curves):
             if alarm is not None:
                 ax.plot([alarm], [1.02], "v", color=colour, ms=5, clip_on=False)
         for value in {t for t in thresholds.values() if t is not None}:
-            ax.axhline(value, color="0.4", ls="--", lw=0.6)
+            ax.axhline(value, color="#666666", ls="--", lw=0.6)
         ax.set_title(f"{clip.name} ({'collision' if clip.collision else 'no collision'}, "
                      f"{clip.light})", fontsize=8)
         ax.set_xlim(0, n - 1)
