@@ -65,7 +65,7 @@ nodes:
 
   alarm:                    # B6, eq. 3.25
     layer: alarm
-    params: {n_sp: 1, n_ts: 3}              # tuned: n_sp
+    params: {n_sp: 2, n_ts: 3}              # tuned: n_sp (2 spikes within 3 frames)
     inputs:
       spike: spiking.spike
 

@@ -62,11 +62,12 @@ def run(options) -> Section:
             outcome = Outcome(clip, result.frames, result.alarm_frame)
             outcomes[label].append(outcome)
             nmp = result.outputs["nmp"]
-            row[label] = (f"{frame_text(result.alarm_frame)} {outcome.verdict} / "
-                          f"{outcome.under('second_half').verdict}")
-            row[f"{label} peak NMP"] = float(nmp.max())
+            column = _column(label)
+            row[column] = (f"{frame_text(result.alarm_frame)} {outcome.verdict} / "
+                           f"{outcome.under('second_half').verdict}")
+            row[f"{column} peak NMP"] = float(nmp.max())
             for key, value in _diagnostics(label, result).items():
-                row[f"{label} {key}"] = value
+                row[f"{column} {key}"] = value
             curves[(clip.name, label)] = (nmp, result.alarm_frame)
         per_clip.append(row)
 
@@ -76,8 +77,8 @@ def run(options) -> Section:
         "collision clips, F_A over the no-collision clips, accuracy over all "
         "(eq. 3.32), balanced accuracy = (D_R + 1 − F_A) / 2. TP/FN/FP/TN, D_R, F_A and "
         "accuracy are under the timely rule; the last column is the balanced accuracy under "
-        f"second_half. `{RECOMMENDED}` is loomgraph's recommended graph for real video, not a "
-        "thesis model.",
+        f"second_half. `{_column(RECOMMENDED)}` is loomgraph's recommended graph for real "
+        "video, not a thesis model.",
         "",
         markdown_table(summary),
         "**Per clip** (first alarm frame, then the verdict under timely / second_half; "
@@ -85,7 +86,7 @@ def run(options) -> Section:
         f"{TIMELY_AFTER}; second_half: premature = in the first half of the clip):",
         "",
         markdown_table(per_clip, ["clip", "collision", "light", "frames", "contact",
-                                  "repeated frames"] + models),
+                                  "repeated frames"] + [_column(m) for m in models]),
         "**Why the models fail on real clips (as measured):**",
         "",
         *_explanations(per_clip, [m for m in models if m != RECOMMENDED], size(options)),
@@ -96,13 +97,19 @@ def run(options) -> Section:
                    figures={"crash_clips": png(_figure(clips, models, curves))})
 
 
+def _column(label):
+    """A model's column in the per-clip table (the recommended graph's name would clash with
+    the clip's own ``collision`` column)."""
+    return f"{label}.yaml" if label == RECOMMENDED else label
+
+
 def _summary_row(label, outcomes):
     s = summarize_outcomes(outcomes)
     thesis = THESIS_REAL.get(label)
     premature = sum(o.verdict == "premature" for o in outcomes)
     late = sum(o.verdict == "late" for o in outcomes)
     second = summarize_outcomes([o.under("second_half") for o in outcomes])
-    return {"model": label if label != RECOMMENDED else f"{label} (not the thesis)",
+    return {"model": label if label != RECOMMENDED else f"{_column(label)} (not the thesis)",
             "TP": s.tp, "FN (premature, late)": f"{s.fn} ({premature}, {late})",
             "FP": s.fp, "TN": s.tn, "D_R": s.d_r, "F_A": s.f_a,
             "accuracy": s.accuracy, "balanced accuracy": s.balanced_accuracy,
