@@ -65,11 +65,17 @@ def parse_loc(key: str | None) -> Loc:
 
 
 MAX_VALUES = 1_000_000   # aliases can expand a small file exponentially ("billion laughs")
+MAX_DEPTH = 64           # nesting levels; a graph or sweep file needs fewer than ten
+MAX_FILE_BYTES = 16 * 1024 * 1024   # graph and sweep files are a few kB; /dev/zero is not
 
 
 def _convert(node: yaml.Node, loc: Loc, lines: dict[Loc, int], file: str,
              ancestors: frozenset = frozenset()) -> Any:
     lines.setdefault(loc, node.start_mark.line + 1)
+    if len(loc) > MAX_DEPTH:
+        raise GraphFileError(f"values are nested more than {MAX_DEPTH} levels deep; a graph or "
+                             "sweep file needs only a few", file=file,
+                             line=node.start_mark.line + 1)
     if id(node) in ancestors:   # fuzzing found it: `&a` on a value that holds `*a` recursed forever
         raise GraphFileError("a YAML alias refers to a value that contains it; write the value out",
                              file=file, line=node.start_mark.line + 1, key=format_loc(loc) or None)
@@ -113,6 +119,11 @@ def parse_yaml(text: str, file: str = "<string>") -> Document:
         raise GraphFileError(f"YAML syntax error: {problem}", file=file, line=line) from None
     except yaml.YAMLError as exc:
         raise GraphFileError(f"YAML error: {exc}", file=file) from None
+    except RecursionError:
+        # PyYAML composes nested collections recursively: a few hundred unclosed '[' exhaust
+        # Python's stack before any of our checks can run
+        raise GraphFileError(f"values are nested too deeply to parse (more than {MAX_DEPTH} "
+                             "levels); a graph or sweep file needs only a few", file=file) from None
     lines: dict[Loc, int] = {}
     data = None if root is None else _convert(root, (), lines, file)
     return Document(data=data, file=file, lines=lines)
@@ -122,7 +133,7 @@ def read_yaml(path: str | Path) -> Document:
     """Read and parse a YAML file; a missing or unreadable file is a GraphFileError."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = _read_text(path)
     except FileNotFoundError:
         raise GraphFileError("file not found; check the path", file=str(path)) from None
     except IsADirectoryError:
@@ -132,6 +143,24 @@ def read_yaml(path: str | Path) -> Document:
     except UnicodeDecodeError as exc:
         raise GraphFileError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", file=str(path)) from None
     return parse_yaml(text, str(path))
+
+
+def _read_text(path: Path) -> str:
+    """The file's text: a regular file of at most MAX_FILE_BYTES (a FIFO would block and a
+    device like /dev/zero never end)."""
+    import stat
+    mode = path.stat().st_mode
+    if stat.S_ISDIR(mode):
+        raise GraphFileError("is a directory, not a YAML file", file=str(path))
+    if not stat.S_ISREG(mode):
+        raise GraphFileError("is not a regular file (a pipe, FIFO or device?); give a YAML file",
+                             file=str(path))
+    with path.open("rb") as handle:
+        data = handle.read(MAX_FILE_BYTES + 1)
+    if len(data) > MAX_FILE_BYTES:
+        raise GraphFileError(f"is larger than {MAX_FILE_BYTES // (1024 * 1024)} MiB; a graph or "
+                             "sweep file is a few kB", file=str(path))
+    return data.decode("utf-8")
 
 
 class _Dumper(yaml.SafeDumper):

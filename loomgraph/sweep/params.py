@@ -42,6 +42,10 @@ def label_of(values: dict[str, Any]) -> str:
     return ",".join(f"{k}={v}" for k, v in values.items()) or BASELINE
 
 
+#: the most points one grid block may expand to, as ``random.samples`` (schema.py) caps draws
+MAX_GRID_POINTS = 1_000_000
+
+
 class SpaceProblem(ValueError):
     def __init__(self, message: str, sub: tuple = ()):
         super().__init__(message)
@@ -55,6 +59,11 @@ def block_points(index: int, block: GridBlock | RandomBlock) -> list[Point]:
             if not values:
                 raise SpaceProblem("an empty list gives no points", ("grid", key))
         keys = list(block.grid)
+        size = math.prod(len(values) for values in block.grid.values())
+        if size > MAX_GRID_POINTS:
+            raise SpaceProblem(f"the grid has {size:,} points, more than the {MAX_GRID_POINTS:,} "
+                               "a sweep may hold (the cap of random.samples too); split it into "
+                               "several sweeps or sample it with random:", ("grid",))
         combos = itertools.product(*block.grid.values()) if keys else [()]
         return [_point(dict(zip(keys, combo)), index, models) for combo in combos]
     spec = block.random

@@ -1,0 +1,83 @@
+"""Hostile graph and sweep files (issue 13, items 1, 5 and 6): each ends in one clean
+``loomgraph: error:`` line and exit 2, quickly, without a traceback or unbounded memory.
+
+* nesting deeper than PyYAML's recursive composer can take (RecursionError before);
+* a FIFO or a device (``/dev/zero``) named as the file (it blocked, or grew without bound);
+* a parameter grid of millions of points (it reached 3 GB in ``--dry-run``).
+"""
+
+import os
+
+import pytest
+
+from loomgraph.cli import main
+from loomgraph.sweep.params import MAX_GRID_POINTS
+from loomgraph.yamlfile import MAX_DEPTH
+
+
+def one_error_line(capsys):
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("loomgraph: error:"), err
+    return err[0]
+
+
+@pytest.mark.parametrize("depth", [MAX_DEPTH + 1, 500, 5000])
+@pytest.mark.parametrize("command", ["validate", "sweep"])
+def test_deeply_nested_yaml_is_one_error(tmp_path, capsys, depth, command):
+    head = "loomgraph: 1\nname: x\n" if command == "validate" else "sweep: 1\nname: x\n"
+    path = tmp_path / "deep.yaml"
+    path.write_text(head + "description: " + "[" * depth + "]" * depth + "\n")
+    args = [command, str(path)] + (["--out", str(tmp_path / "o"), "--dry-run"]
+                                   if command == "sweep" else [])
+    assert main(args) == 2
+    assert "nested" in one_error_line(capsys)
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs on this system")
+@pytest.mark.parametrize("command", ["validate", "run"])
+def test_a_fifo_as_the_graph_file_is_refused_without_blocking(tmp_path, capsys, command):
+    fifo = tmp_path / "g.yaml"
+    os.mkfifo(fifo)
+    args = [command, str(fifo)] + (["stimulus:looming", "--out", str(tmp_path / "o")]
+                                   if command == "run" else [])
+    assert main(args) == 2
+    assert "not a regular file" in one_error_line(capsys)
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="no /dev/zero")
+def test_dev_zero_as_a_graph_or_sweep_file_is_refused(tmp_path, capsys):
+    assert main(["validate", "/dev/zero"]) == 2
+    assert "not a regular file" in one_error_line(capsys)
+    assert main(["sweep", "/dev/zero", "--out", str(tmp_path / "o"), "--dry-run"]) == 2
+    assert "not a regular file" in one_error_line(capsys)
+
+
+def test_an_oversized_file_is_refused_before_parsing(tmp_path, capsys, monkeypatch):
+    from loomgraph import yamlfile
+    monkeypatch.setattr(yamlfile, "MAX_FILE_BYTES", 1024)
+    path = tmp_path / "big.yaml"
+    path.write_text("loomgraph: 1\nname: big\ndescription: " + "x" * 2000 + "\n")
+    assert main(["validate", str(path)]) == 2
+    assert "larger than" in one_error_line(capsys)
+
+
+def test_a_grid_past_the_cap_is_refused_before_it_is_expanded(tmp_path, capsys):
+    # 80^4 = 40.96 M points: expanding it would take gigabytes
+    values = "[" + ", ".join(str(i / 100) for i in range(80)) + "]"
+    path = tmp_path / "grid.yaml"
+    path.write_text(f"""sweep: 1
+name: huge
+models: {{tpm: {{graph: tpm}}}}
+parameters:
+  - grid:
+      nmp.beta: {values}
+      spiking.threshold: {values}
+      competition.w_c: {values}
+      alarm.n_sp: {values}
+datasets:
+  looming: {{stimulus: looming}}
+""")
+    assert 80 ** 4 > MAX_GRID_POINTS
+    assert main(["sweep", str(path), "--out", str(tmp_path / "o"), "--dry-run"]) == 2
+    line = one_error_line(capsys)
+    assert "points" in line and f"{MAX_GRID_POINTS:,}" in line, line
