@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import logging
 import os
+import re
 import sys
 import time
 import uuid
@@ -52,16 +53,45 @@ def pending_tasks(sweep: Sweep, store: Store) -> list[dict[str, Any]]:
     return [t for t in sweep.tasks if t["id"] not in done]
 
 
+_ADDRESS = re.compile(r"^(?:(?:tcp|tls|ws|wss|ucx)://)?\[?[\w.\-:]+\]?:\d{1,5}$")
+
+
+def scheduler_address(scheduler: str) -> str:
+    """The address ``--scheduler`` names: ``tcp://host:port`` itself, or the ``address`` of a
+    Dask scheduler file (JSON); checked before Dask sees it, so a typo is one clear error."""
+    import json
+    path = Path(scheduler)
+    if "://" not in scheduler and (path.exists() or path.suffix == ".json" or "/" in scheduler):
+        if not path.is_file():
+            raise LoomgraphError(f"--scheduler {scheduler}: no such scheduler file; give the file "
+                                 "`dask scheduler --scheduler-file` wrote, or tcp://host:port")
+        try:
+            info = json.loads(path.read_bytes()[:1_000_000])
+        except (ValueError, OSError) as exc:
+            raise LoomgraphError(f"--scheduler {scheduler}: not a Dask scheduler file ({exc}); "
+                                 "give the JSON file `dask scheduler --scheduler-file` wrote") from None
+        address = info.get("address") if isinstance(info, dict) else None
+        if not isinstance(address, str) or not _ADDRESS.match(address):
+            raise LoomgraphError(f"--scheduler {scheduler}: not a Dask scheduler file (no valid "
+                                 "\"address\"); give the JSON file `dask scheduler "
+                                 "--scheduler-file` wrote")
+        return address
+    if not _ADDRESS.match(scheduler):
+        raise LoomgraphError(f"--scheduler {scheduler}: not a scheduler address; write it as "
+                             "tcp://host:port (e.g. tcp://10.0.0.5:8786) or give a scheduler file")
+    return scheduler
+
+
 def _client(scheduler: str | None, workers: int | None):
     """A Dask client and the cluster it owns (None when connecting to a running one)."""
     from ..extras import require
     distributed = require("dask.distributed", "loomgraph sweep")
     Client, LocalCluster = distributed.Client, distributed.LocalCluster
     if scheduler:
-        kwargs = {"scheduler_file": scheduler} if Path(scheduler).is_file() else {"address": scheduler}
+        address = scheduler_address(scheduler)
         try:
-            return Client(timeout="15s", **kwargs), None
-        except (OSError, TimeoutError) as exc:
+            return Client(address, timeout="15s"), None
+        except (OSError, TimeoutError, ValueError) as exc:
             raise LoomgraphError(f"--scheduler {scheduler}: cannot reach a Dask scheduler ({exc}); "
                                  "start one with `dask scheduler` and `dask worker ADDRESS`, or "
                                  "leave out --scheduler to run on this machine") from None

@@ -81,3 +81,40 @@ datasets:
     assert main(["sweep", str(path), "--out", str(tmp_path / "o"), "--dry-run"]) == 2
     line = one_error_line(capsys)
     assert "points" in line and f"{MAX_GRID_POINTS:,}" in line, line
+
+
+SWEEP = """sweep: 1
+name: small
+models: {tpm: {graph: tpm}}
+datasets:
+  looming: {stimulus: looming}
+"""
+
+
+@pytest.mark.parametrize("scheduler, says", [
+    ("/nonexistent/sched.json", "no such scheduler file"),
+    ("JUNK", "not a Dask scheduler file"),
+    ("LIST", "not a Dask scheduler file"),
+    ("tcp://nohost", "not a scheduler address"),
+    ("two words", "not a scheduler address"),
+])
+def test_a_bad_scheduler_address_or_file_is_one_error(tmp_path, capsys, scheduler, says):
+    """issue 13 item 2: these raised ValueError ('missing port number') or AssertionError."""
+    pytest.importorskip("dask.distributed")
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text(SWEEP)
+    if scheduler in ("JUNK", "LIST"):
+        path = tmp_path / "sched.json"
+        path.write_text("not json {" if scheduler == "JUNK" else '["tcp://x:1"]')
+        scheduler = str(path)
+    assert main(["sweep", str(sweep), "--out", str(tmp_path / "o"), "--scheduler", scheduler]) == 2
+    assert says in one_error_line(capsys)
+
+
+def test_a_scheduler_file_gives_its_address(tmp_path):
+    from loomgraph.sweep.runner import scheduler_address
+    path = tmp_path / "scheduler.json"
+    path.write_text('{"type": "Scheduler", "address": "tcp://127.0.0.1:8786", "workers": {}}')
+    assert scheduler_address(str(path)) == "tcp://127.0.0.1:8786"
+    assert scheduler_address("tcp://10.0.0.5:8786") == "tcp://10.0.0.5:8786"
+    assert scheduler_address("localhost:8786") == "localhost:8786"
