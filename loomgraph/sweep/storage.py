@@ -6,6 +6,8 @@ Layout of ``DIR``::
     plan.json               every task of the sweep: id, labels, what it runs
     results/<id>.json       one finished task (written once, never replaced)
     failures/<id>.json      a task that raised; replaced by a retry, removed on success
+    quarantine/<id>.<t>.json  a damaged result (not JSON, not a record of its task), set
+                            aside when it is read; the task counts as not finished
     attempts/<id>/<n>.json  every attempt at a task: run, worker, pid, status
     locks/<id>.lock         held (POSIX record lock) while an attempt runs
     runs/<run>.json         one invocation of `loomgraph sweep`: counts and timings
@@ -114,10 +116,11 @@ class Store:
         return self.result_path(task_id).is_file()
 
     def finished_ids(self) -> set[str]:
+        """The tasks with a sound result; a damaged one is quarantined and not counted."""
         folder = self.root / "results"
         if not folder.is_dir():
             return set()
-        return {p.stem for p in folder.glob("*.json")}
+        return {p.stem for p in folder.glob("*.json") if self.read_result(p.stem) is not None}
 
     def read_json(self, path: Path) -> dict[str, Any] | None:
         try:
@@ -126,10 +129,35 @@ class Store:
             return None
 
     def read_result(self, task_id: str) -> dict[str, Any] | None:
-        return self.read_json(self.result_path(task_id))
+        """The task's result, or None; a damaged file (cut short, not JSON, not a record of
+        this task) is moved to ``quarantine/`` with a warning, so the task runs again."""
+        path = self.result_path(task_id)
+        try:
+            record = self.read_json(path)
+        except (ValueError, UnicodeDecodeError) as exc:   # JSONDecodeError is a ValueError
+            return self._quarantine(path, f"not JSON ({exc})")
+        if record is None:
+            return None
+        if not isinstance(record, dict) or record.get("id", task_id) != task_id:
+            return self._quarantine(path, "not the record of this task")
+        return record
+
+    def _quarantine(self, path: Path, why: str) -> None:
+        import warnings
+        folder = self.root / "quarantine"
+        folder.mkdir(exist_ok=True)
+        target = folder / f"{path.stem}.{int(time.time() * 1000)}.json"
+        with contextlib.suppress(FileNotFoundError):
+            os.replace(path, target)
+            warnings.warn(f"{path}: damaged result, {why}; moved to {target} and the task will "
+                          "be computed again", stacklevel=2)
+        return None
 
     def read_failure(self, task_id: str) -> dict[str, Any] | None:
-        return self.read_json(self.failure_path(task_id))
+        try:
+            return self.read_json(self.failure_path(task_id))
+        except (ValueError, UnicodeDecodeError):
+            return None        # a damaged failure record: the task is retried anyway
 
     def attempts(self, task_id: str) -> list[dict[str, Any]]:
         folder = self.attempts_dir(task_id)

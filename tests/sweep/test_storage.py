@@ -79,3 +79,22 @@ def test_the_folder_belongs_to_one_sweep(prepared, tmp_path):
     from loomgraph.errors import LoomgraphError
     with pytest.raises(LoomgraphError, match="holds the results of sweep 'storage'"):
         store.prepare("other", "", {"tasks": []})
+
+
+@pytest.mark.parametrize("damage", ["truncated", "not a record", "another task's"])
+def test_a_damaged_result_is_quarantined_and_recomputed(prepared, damage):
+    """issue 13 item 3: a cut-short or foreign results/<id>.json raised JSONDecodeError in
+    `report` and in the rerun; now it is set aside and the task counts as not finished."""
+    task, store = prepared
+    execute_task(task, str(store.root), "run-1")
+    path = store.result_path(task["id"])
+    good = path.read_text()
+    path.write_text({"truncated": good[:len(good) // 2], "not a record": "[1, 2]",
+                     "another task's": json.dumps({**json.loads(good), "id": "0" * 16})}[damage])
+    with pytest.warns(UserWarning, match="damaged result"):
+        assert task["id"] not in store.finished_ids()
+    assert not path.exists()
+    assert len(list((store.root / "quarantine").glob(f"{task['id']}.*.json"))) == 1
+    execute_task(task, str(store.root), "run-2")        # the rerun computes it again
+    assert store.read_result(task["id"])["status"] == "ok"
+    assert task["id"] in store.finished_ids()
