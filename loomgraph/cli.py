@@ -14,9 +14,9 @@ import sys
 from pathlib import Path
 
 from . import __version__, console
-from .errors import LoomgraphError, ParameterError
+from .errors import LoomgraphError
 from .graphfiles import bundled
-from .inputs import graph_path, open_input, parse_sets, parse_size  # noqa: F401 (used by commands/)
+from .inputs import frame_rate, graph_path, open_input, parse_sets, parse_size  # noqa: F401
 
 def cmd_run(args) -> int:
     """Run a graph on a file, stimulus, camera, device or stream.
@@ -28,8 +28,6 @@ def cmd_run(args) -> int:
     cleanly: the results so far are written, and the exit status is 130."""
     from . import load, live
     from .output import atomic_write_text, write_result
-    if args.fps is not None and not 0 < args.fps < float("inf"):
-        raise ParameterError(f"--fps {args.fps:g}: give a positive frame rate, e.g. --fps 30")
     graph = load(graph_path(args.graph), overrides=parse_sets(args.set))
     size = parse_size(args.size) or graph.size
     streaming = args.live or args.realtime or live.is_live(args.input)
@@ -154,8 +152,17 @@ def cmd_layers(args) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with its usage errors as one line like every other error (argparse prints
+    the usage block first); exit status 2 as before."""
+
+    def error(self, message: str):
+        self.exit(2, f"loomgraph: error: {' '.join(message.split())} "
+                     f"(see `{self.prog} --help`)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="loomgraph", description="Dataflow graphs of bio-inspired vision layers (LGMD1 "
         "looming detection, dim-light vision). 'loomgraph COMMAND --help' describes a command.")
     p.add_argument("--version", action="version", version=f"loomgraph {__version__}")
@@ -172,7 +179,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("graph", help="graph file (or a bundled graph's name, e.g. tpm)")
     r.add_argument("input", help="video, image folder, .npy/.npz, stimulus:NAME[:k=v,...], "
                    "camera:N, /dev/videoN or a stream URL")
-    r.add_argument("--fps", type=float, help="frame rate (default: the video's, else the graph's)")
+    r.add_argument("--fps", type=frame_rate, help="frame rate (default: the video's, else the graph's)")
     r.add_argument("--size", help="processing size HxW (default: the graph's)")
     r.add_argument("--out", default="out", help="output folder (default: out)")
     r.add_argument("--probe", action="append", default=[], metavar="NODE.PORT",
@@ -202,7 +209,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("schedule", help="print the resolved order, delays and ring buffers",
                        description=cmd_schedule.__doc__)
     s.add_argument("graph", help="graph file (or a bundled graph's name, e.g. tpm)")
-    s.add_argument("--fps", type=float, help="frame rate (default: the graph's)")
+    s.add_argument("--fps", type=frame_rate, help="frame rate (default: the graph's)")
     s.add_argument("--size", help="frame size HxW (default: the graph's)")
     s.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
                    help="override a parameter (repeatable)")
@@ -222,7 +229,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:       # a usage error (one line, printed by _Parser.error)
+        if exc.code == 2:
+            return 2
+        raise                       # --help, --version
     console.configure(args.verbosity)
     try:
         status = args.func(args)

@@ -11,6 +11,22 @@ from .graphfiles import graph_path  # noqa: F401 (a bare name like tpm means the
 from .media import open_source
 
 
+def frame_rate(text: str) -> float:
+    """``--fps`` of every command: a finite, positive number of frames per second (an
+    argparse ``type``, so a bad rate is the same one-line error everywhere)."""
+    import argparse
+    import math
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number; give a frame rate, "
+                                         "e.g. --fps 30") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: give a positive frame rate, "
+                                         "e.g. --fps 30")
+    return value
+
+
 def parse_size(text: str | None) -> tuple[int, int] | None:
     """``HxW`` → (H, W); None stays None."""
     if text is None:

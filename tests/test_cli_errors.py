@@ -226,3 +226,25 @@ def test_a_real_process_prints_no_traceback(tmp_path, tpm_text):
 def test_a_frame_rate_that_is_not_positive(capsys, loom_npy, tmp_path, fps):
     code, err = run_cli(capsys, "run", GRAPHS / "tpm.yaml", loom_npy, "--fps", fps, "--out", tmp_path)
     assert_one_line_error(code, err, "--fps", "positive frame rate")
+
+
+@pytest.mark.parametrize("argv", [
+    ["run", "tpm", "x.npy", "--fps", "0x10"],
+    ["run", "tpm", "x.npy", "--mode", "fast"],
+    ["run", "tpm", "x.npy", "--size", "-5x5"],
+    ["frobnicate"],
+    [],
+])
+def test_usage_errors_are_one_line_with_status_2(capsys, argv):
+    """issue 13: argparse printed its usage block first (6 lines)."""
+    code, err = run_cli(capsys, *argv)
+    assert_one_line_error(code, err, "loomgraph: error:", "--help")
+
+
+@pytest.mark.parametrize("command", [["schedule", "tpm"], ["stimuli", "looming", "--out", "x.npy"],
+                                     ["render", "x", "--out", "y.mp4"]])
+@pytest.mark.parametrize("fps", ["nan", "-5", "0", "inf"])
+def test_every_command_checks_the_frame_rate_alike(capsys, command, fps):
+    """issue 13: `schedule --fps nan` succeeded with dt=nan ms where `run` refused it."""
+    code, err = run_cli(capsys, *command, "--fps", fps)
+    assert_one_line_error(code, err, "--fps", "positive frame rate")

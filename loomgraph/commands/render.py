@@ -4,6 +4,7 @@ from __future__ import annotations
 
 
 def register(subparsers) -> None:
+    from ..inputs import frame_rate
     p = subparsers.add_parser(
         "render", help="render a run's probes.npz as a PNG strip (like Fig. 3.8), MP4 or GIF",
         description="Turn the probes recorded by 'loomgraph run ... --out DIR --probe NODE.PORT' "
@@ -17,7 +18,7 @@ def register(subparsers) -> None:
     p.add_argument("--frame", action="append", type=int, default=[], metavar="T",
                    help="png: show exactly these frames (repeatable)")
     p.add_argument("--columns", type=int, default=8, help="png: number of frames shown (default 8)")
-    p.add_argument("--fps", type=float, default=10.0, help="video frame rate (default 10)")
+    p.add_argument("--fps", type=frame_rate, default=10.0, help="video frame rate (default 10)")
     p.add_argument("--scale", type=int, default=2, help="video: pixels per cell (default 2)")
     p.set_defaults(func=run)
 

@@ -22,6 +22,7 @@ from ..errors import InputError, ParameterError
 
 
 def register(subparsers) -> None:
+    from ..inputs import frame_rate
     p = subparsers.add_parser(
         "stimuli", help="list the built-in stimuli, describe one, or render one to .npy",
         description="Render one of the thesis' synthetic stimuli to an array file, or list "
@@ -32,7 +33,7 @@ def register(subparsers) -> None:
     p.add_argument("--set", action="append", default=[], metavar="PARAM=VALUE",
                    help="override a stimulus parameter (repeatable)")
     p.add_argument("--size", help="frame size HxW in px (default 96x128)")
-    p.add_argument("--fps", type=float, default=30.0, help="frame rate (default 30)")
+    p.add_argument("--fps", type=frame_rate, default=30.0, help="frame rate (default 30)")
     p.add_argument("--seed", type=int, default=0, help="noise seed (default 0)")
     p.add_argument("--takes", type=int, default=2,
                    help="drive-set: renderings of each scenario (default 2)")
