@@ -52,7 +52,9 @@ from .ports import Port
 class LayerParams(BaseModel):
     """Base of every layer's parameter model: strict keys, validated on assignment."""
 
-    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=True)
+    # allow_inf_nan: "1e400" parses to inf, which result.json would record as null
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=True,
+                              allow_inf_nan=False)
 
 
 def param(default: Any, *, unit: str = "", doc: str = "", choice: bool = False, **bounds: Any):

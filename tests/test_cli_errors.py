@@ -248,3 +248,15 @@ def test_every_command_checks_the_frame_rate_alike(capsys, command, fps):
     """issue 13: `schedule --fps nan` succeeded with dt=nan ms where `run` refused it."""
     code, err = run_cli(capsys, *command, "--fps", fps)
     assert_one_line_error(code, err, "--fps", "positive frame rate")
+
+
+@pytest.mark.parametrize("value", ["1e400", "-1e400", "inf", "nan"])
+def test_a_non_finite_parameter_is_refused_however_it_is_spelled(capsys, tmp_path, tpm_text, value):
+    """issue 13: 1e400 was taken as inf (and result.json recorded "beta": null)."""
+    code, err = run_cli(capsys, "run", "tpm", "stimulus:looming", "--set", f"nmp.beta={value}",
+                        "--out", tmp_path)
+    assert_one_line_error(code, err, "nmp.params.beta")
+    path = write_graph(tmp_path, tpm_text.replace("beta: 0.25", f"beta: {value}", 1))
+    assert f"beta: {value}" in path.read_text()
+    code, err = run_cli(capsys, "validate", path)
+    assert code == 2 and "beta" in err, err
