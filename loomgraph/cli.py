@@ -16,7 +16,8 @@ from pathlib import Path
 from . import __version__, console
 from .errors import LoomgraphError
 from .graphfiles import bundled
-from .inputs import frame_rate, graph_path, open_input, parse_sets, parse_size  # noqa: F401
+from .inputs import (frame_rate, graph_path, open_input, out_path,  # noqa: F401 (commands/)
+                     parse_sets, parse_size)
 
 def cmd_run(args) -> int:
     """Run a graph on a file, stimulus, camera, device or stream.
@@ -181,7 +182,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "camera:N, /dev/videoN or a stream URL")
     r.add_argument("--fps", type=frame_rate, help="frame rate (default: the video's, else the graph's)")
     r.add_argument("--size", help="processing size HxW (default: the graph's)")
-    r.add_argument("--out", default="out", help="output folder (default: out)")
+    r.add_argument("--out", type=out_path, default="out", help="output folder (default: out)")
     r.add_argument("--probe", action="append", default=[], metavar="NODE.PORT",
                    help="record a port every frame into probes.npz (repeatable)")
     r.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
@@ -199,7 +200,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     d = sub.add_parser("demo", help="run TPM on a built-in looming stimulus and plot it",
                        description=cmd_demo.__doc__)
-    d.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
+    d.add_argument("--out", type=out_path, default="out/demo",
+                   help="output folder (default: out/demo)")
     d.set_defaults(func=cmd_demo)
 
     v = sub.add_parser("validate", help="check graph files", description=cmd_validate.__doc__)

@@ -176,12 +176,15 @@ def build_graph(doc: Document, registry: Registry) -> Graph:
             raise doc.error(f"{reserved!r} is set by the graph's fps/size keys; rename this "
                             "parameter", ("params", reserved))
 
+    for name in spec.inputs:
+        _check_name(doc, name, ("inputs", name), "input")
+    for name in spec.outputs:
+        _check_name(doc, name, ("outputs", name), "output")
     inputs = {name: Port(kind) for name, kind in spec.inputs.items()}
     nodes: dict[str, Node] = {}
     for name, nspec in spec.nodes.items():
         loc = ("nodes", name)
-        if not name.replace("_", "").isalnum():
-            raise doc.error("node names use letters, digits and '_' only", loc)
+        _check_name(doc, name, loc, "node")
         if name in inputs:
             raise doc.error(f"node {name!r} has the name of a graph input; rename one", loc)
         try:
@@ -206,6 +209,13 @@ def build_graph(doc: Document, registry: Registry) -> Graph:
         except ParameterError as exc:
             raise doc.error(str(exc), ("probes",)) from None
     return graph
+
+
+def _check_name(doc: Document, name: str, loc: Loc, what: str) -> None:
+    """Names become file and archive member names (outputs.npz, probes): letters, digits and
+    '_' only, so '../x' or 'a/b' cannot escape or nest."""
+    if not name.replace("_", "").isalnum():
+        raise doc.error(f"{what} names use letters, digits and '_' only", loc)
 
 
 def _substitute(doc: Document, value: Any, graph_params: Mapping[str, Any], loc: Loc) -> Any:

@@ -27,6 +27,15 @@ def frame_rate(text: str) -> float:
     return value
 
 
+def out_path(text: str) -> str:
+    """``--out`` of every command: a non-empty path (an empty one meant the current folder)."""
+    import argparse
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty path; name the folder or file to write, "
+                                         "e.g. --out out/run")
+    return text
+
+
 def parse_size(text: str | None) -> tuple[int, int] | None:
     """``HxW`` → (H, W); None stays None."""
     if text is None:

@@ -260,3 +260,22 @@ def test_a_non_finite_parameter_is_refused_however_it_is_spelled(capsys, tmp_pat
     assert f"beta: {value}" in path.read_text()
     code, err = run_cli(capsys, "validate", path)
     assert code == 2 and "beta" in err, err
+
+
+@pytest.mark.parametrize("argv", [["run", "tpm", "stimulus:looming"], ["demo"],
+                                  ["reproduce", "chapter3", "--quick"], ["stimuli", "looming"]])
+@pytest.mark.parametrize("out", ["", "  "])
+def test_an_empty_out_path_is_refused(capsys, argv, out):
+    """issue 13: `--out ''` wrote into the current folder."""
+    code, err = run_cli(capsys, *argv, "--out", out)
+    assert_one_line_error(code, err, "--out", "empty path")
+
+
+@pytest.mark.parametrize("name", ["../../x", "a/b", "x.y"])
+def test_output_and_input_names_are_identifiers(capsys, tmp_path, tpm_text, name):
+    """issue 13: output names like ../../x became member names in outputs.npz."""
+    path = write_graph(tmp_path, tpm_text.replace("\noutputs:\n  nmp: nmp.nmp",
+                                                  f'\noutputs:\n  "{name}": nmp.nmp', 1))
+    assert f'\n  "{name}": nmp.nmp' in path.read_text()
+    code, err = run_cli(capsys, "validate", path)
+    assert code == 2 and "output names use letters, digits and '_' only" in err, err

@@ -12,6 +12,7 @@ from ..combinations import (COMBOS, CUES, ENHANCERS, all_combinations,  # noqa: 
 
 
 def register(subparsers) -> None:
+    from ..inputs import out_path
     p = subparsers.add_parser(
         "combine", help="write a graph: a motion-cue method after a low-light enhancer",
         description="Write the graph of motion-cue method CUE (td, of, md) behind ENHANCER "
@@ -20,7 +21,7 @@ def register(subparsers) -> None:
     p.add_argument("cue", nargs="?", help="td | of | md, or `list`")
     p.add_argument("enhancer", nargs="?", default="none", help="none (default) | clahe | hdr | "
                                                                 "lime | bimef | tanaka")
-    p.add_argument("--out", help="graph file to write (default: print it)")
+    p.add_argument("--out", type=out_path, help="graph file to write (default: print it)")
     p.add_argument("--all", action="store_true", help="write every combination into --out "
                                                       "(a folder; default graphs/combos)")
     p.set_defaults(func=run)

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 
 def register(subparsers) -> None:
+    from ..inputs import out_path
     p = subparsers.add_parser(
         "enhance", help="enhance low-light images or videos (dark adaptation by default)",
         description="Enhance an image (png, jpg, tiff), a folder of images or a video, in "
                     "colour, at its own size, with graphs/dark_adaptation.yaml (thesis ch. 4) "
                     "or any graph with an rgb input and an output named 'enhanced'.")
     p.add_argument("input", nargs="?", help="an image file, a folder of images, or a video")
-    p.add_argument("--out",
+    p.add_argument("--out", type=out_path,
                    help="output image or video file (its extension picks the format), or a "
                         "folder (NAME_enhanced.png / .mp4 inside it)")
     which = p.add_mutually_exclusive_group()

@@ -28,6 +28,7 @@ _HEAD = ("| clip | light | frames | contact | first alarm | ttc at alarm (s) | v
 
 
 def register(subparsers) -> None:
+    from ..inputs import out_path
     p = subparsers.add_parser(
         "evaluate", help="score collision graphs on labelled clips (timely rule), or "
                          "cross-validate a tuning sweep (--cv loo)",
@@ -48,8 +49,9 @@ def register(subparsers) -> None:
     p.add_argument("--cv-dataset", metavar="NAME",
                    help="the sweep dataset to fold (default: its first crash dataset)")
     p.add_argument("--workers", type=int, metavar="N", help="sweep worker processes")
-    p.add_argument("--out", metavar="DIR", help="write evaluation.json and evaluation.md "
-                                                "(with --cv also the sweep's results)")
+    p.add_argument("--out", type=out_path,
+                   metavar="DIR", help="write evaluation.json and evaluation.md "
+                                       "(with --cv also the sweep's results)")
     p.set_defaults(func=run)
 
 

@@ -4,14 +4,15 @@ from __future__ import annotations
 
 
 def register(subparsers) -> None:
-    from ..inputs import frame_rate
+    from ..inputs import frame_rate, out_path
     p = subparsers.add_parser(
         "render", help="render a run's probes.npz as a PNG strip (like Fig. 3.8), MP4 or GIF",
         description="Turn the probes recorded by 'loomgraph run ... --out DIR --probe NODE.PORT' "
                     "into pictures: one row per layer and one column per frame (png), or every "
                     "layer side by side over time (mp4, gif).")
     p.add_argument("dir", help="a run folder holding probes.npz (or the .npz file itself)")
-    p.add_argument("--out", help="output file (default DIR/probes.png; suffix sets the format)")
+    p.add_argument("--out", type=out_path,
+                   help="output file (default DIR/probes.png; suffix sets the format)")
     p.add_argument("--format", choices=["png", "gif", "mp4"], help="override the format")
     p.add_argument("--probe", action="append", default=[], metavar="NODE.PORT",
                    help="render only these probes, in this order (repeatable)")

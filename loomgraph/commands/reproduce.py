@@ -6,12 +6,14 @@ from pathlib import Path
 
 
 def register(subparsers) -> None:
+    from ..inputs import out_path
     p = subparsers.add_parser(
         "reproduce", help="reproduce a thesis chapter's tables and figures",
         description="Run the experiments of a thesis chapter and write its tables (markdown, "
                     "JSON) and figures (PNG) to --out; 'loomgraph reproduce list' lists them.")
     p.add_argument("chapter", help="chapter3, chapter4, … (see `loomgraph reproduce list`)")
-    p.add_argument("--out", default="out/reproduce", help="output folder (default: out/reproduce)")
+    p.add_argument("--out", type=out_path,
+                   default="out/reproduce", help="output folder (default: out/reproduce)")
     p.add_argument("--quick", action="store_true", help="small sizes and few conditions")
     p.add_argument("--only", action="append", default=[], metavar="SECTION",
                    help="run only sections whose module name contains this (repeatable)")

@@ -22,14 +22,14 @@ from ..errors import InputError, ParameterError
 
 
 def register(subparsers) -> None:
-    from ..inputs import frame_rate
+    from ..inputs import frame_rate, out_path
     p = subparsers.add_parser(
         "stimuli", help="list the built-in stimuli, describe one, or render one to .npy",
         description="Render one of the thesis' synthetic stimuli to an array file, or list "
                     "them ('loomgraph stimuli list').")
     p.add_argument("name", help="a stimulus name, 'list', or 'drive-set' (a folder of "
                                 "synthetic driving clips with labels.csv)")
-    p.add_argument("--out", help="write the frames to this .npy or .npz file")
+    p.add_argument("--out", type=out_path, help="write the frames to this .npy or .npz file")
     p.add_argument("--set", action="append", default=[], metavar="PARAM=VALUE",
                    help="override a stimulus parameter (repeatable)")
     p.add_argument("--size", help="frame size HxW in px (default 96x128)")

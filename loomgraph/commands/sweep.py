@@ -8,12 +8,13 @@ from pathlib import Path
 
 
 def register(subparsers) -> None:
+    from ..inputs import out_path
     p = subparsers.add_parser(
         "sweep", help="run a sweep (graph edits × parameters × datasets) on Dask",
         description="Run every task of a sweep file (models as graph edits × parameter points × "
                     "datasets) on a Dask cluster, resumably: finished tasks are kept in --out.")
     p.add_argument("sweep", help="sweep file (YAML)")
-    p.add_argument("--out", help="results folder (default: out/sweeps/NAME)")
+    p.add_argument("--out", type=out_path, help="results folder (default: out/sweeps/NAME)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="a running Dask scheduler (tcp://host:port or a scheduler file); "
                         "default: a local cluster of worker processes")
