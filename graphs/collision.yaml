@@ -24,7 +24,8 @@ inputs:
 nodes:
   ego_motion:
     layer: ego_motion
-    params: {preset: ultrafast, texture_gain: 80, inlier_px: 1.0, iterations: 4, scale_tau: 3}   # tuned: texture_gain
+    params: {preset: ultrafast, texture_gain: 80, inlier_px: 1.0, iterations: 4, scale_tau: 3,
+             support_spread: 0.25}   # tuned: texture_gain
     inputs:
       luminance: luminance
 

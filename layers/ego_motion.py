@@ -44,12 +44,16 @@ def fit_similarity(fu, fv, weight, iterations, inlier_px, step, fit_scale, out):
     ``b`` the rotation, ``(c, d)`` the shift, all per frame.  Iteratively reweighted with
     Tukey's biweight on the residual length (``inlier_px``): independently moving objects
     and parallax get weight 0, so the fit follows the bulk of the textured scene.  Writes
-    ``(a, b, c, d)`` into ``out``.  Written by hand: OpenCV's estimateAffinePartial2D
+    ``(a, b, c, d)`` into ``out[0:4]``, and into ``out[4]`` the spread of the support: the
+    weighted variance of the inlier positions over that of the whole frame (about 1 when the
+    fit rests on texture all over the frame, near 0 when it rests on one small patch).
+    Written by hand: OpenCV's estimateAffinePartial2D
     wants sparse point pairs (0.7 ms per frame with LK tracking, 8× the dense flow).
     """
     h, w = fu.shape
     cx, cy = 0.5 * (w - 1), 0.5 * (h - 1)
     a = b = c = d = 0.0
+    spread = 0.0
     for it in range(iterations + 1):
         s0 = sx = sy = sxx = su = sv = sxu = syv = syu = sxv = 0.0
         for i in range(0, h, step):
@@ -80,7 +84,10 @@ def fit_similarity(fu, fv, weight, iterations, inlier_px, step, fit_scale, out):
                 syu += wt * y * u
                 sxv += wt * x * v
         if s0 <= 1e-9:
+            spread = 0.0
             break
+        mx, my = sx / s0, sy / s0
+        spread = (sxx / s0 - mx * mx - my * my) / ((w * w + h * h) / 12.0)
         # normal equations of the 4-parameter model (unknowns a, b, c, d)
         m = np.array([[sxx, 0.0, sx, sy],
                       [0.0, sxx, -sy, sx],
@@ -101,6 +108,7 @@ def fit_similarity(fu, fv, weight, iterations, inlier_px, step, fit_scale, out):
     out[1] = b
     out[2] = c
     out[3] = d
+    out[4] = spread
 
 
 @njit(cache=True, nogil=True)
@@ -130,7 +138,7 @@ def _texture_weight(frame: np.ndarray, gain: float) -> np.ndarray:
 def ego_motion_kernel(luminance, u, v, weight, warped, scale, rotation, shift_x, shift_y, repeat,
                       last, last_u, last_v, last_w, memory,
                       preset, gain, iterations, inlier_px, repeat_ratio, compensate, fit_scale,
-                      scale_rate):
+                      scale_rate, support_spread):
     current = np.clip(luminance, 0.0, 255.0).astype(np.float32)
     if memory[0] == 0.0:                                   # the first frame: nothing moved
         last[...] = current
@@ -165,8 +173,14 @@ def ego_motion_kernel(luminance, u, v, weight, warped, scale, rotation, shift_x,
     fu = np.ascontiguousarray(flow[..., 0]) / np.float32(gap)   # per frame interval
     fv = np.ascontiguousarray(flow[..., 1]) / np.float32(gap)
     weight[...] = _texture_weight(current, gain)
-    p = np.zeros(4)
-    fit_similarity(fu, fv, weight, iterations, inlier_px, _FIT_STEP, fit_scale, p)
+    fit = np.zeros(5)
+    fit_similarity(fu, fv, weight, iterations, inlier_px, _FIT_STEP, fit_scale, fit)
+    p = fit[:4].copy()
+    if support_spread > 0.0:
+        # a fit resting on one patch of texture (an object on a plain background) measures
+        # that object's motion, not the camera's: trust it in proportion to its spread
+        # (none below half of support_spread, fully from support_spread on)
+        p *= min(1.0, max(0.0, 2.0 * fit[4] / support_spread - 1.0))
     # the car's speed changes slowly, an object's approach quickly: only the slow part of the
     # fitted expansion is taken for ego-motion (warm start at the first estimate)
     memory[7] = p[0] if memory[8] == 0.0 else memory[7] + scale_rate * (p[0] - memory[7])
@@ -246,6 +260,12 @@ class EgoMotion(Layer):
                                      "expansion is capped by its running mean, so a sudden "
                                      "one (an object filling the view) stays in the residual "
                                      "(0: the frame's own fit) [choice: 3 s]")
+        support_spread: float = param(0.25, ge=0, le=2, choice=True,
+                                      doc="spread of the fit's support (inlier variance / "
+                                          "frame's) from which the fit is fully trusted; "
+                                          "none below half of it (0: always trusted). The "
+                                          "crash clips' fits spread 0.13-1 (median 0.35-0.99), "
+                                          "a loom on a plain background's 0.01-0.19 [choice]")
 
     @classmethod
     def initial_state(cls, params, context):
@@ -260,7 +280,7 @@ class EgoMotion(Layer):
                 float(params.inlier_px), float(params.repeat_ratio), bool(params.compensate),
                 bool(params.fit_scale),
                 1.0 - math.exp(-1.0 / (params.scale_tau * context.fps))
-                if params.scale_tau > 0 else 1.0)
+                if params.scale_tau > 0 else 1.0, float(params.support_spread))
 
     kernel = staticmethod(ego_motion_kernel)
 

@@ -31,8 +31,14 @@ def run(graph, name, **params):
 @pytest.mark.parametrize("params", [
     {"background_lum": 255}, {"background_lum": 191}, {"background_lum": 128},
     {"background_lum": 64}, {"object_lum": 255, "background_lum": 0},
-    {"object_lum": 255, "background_lum": 64},
-], ids=lambda p: ",".join(f"{k}={v}" for k, v in p.items()))
+    {"object_lum": 255, "background_lum": 64}, {"motion": "loomlike"},
+    {"center_x": 30, "center_y": 30}, {"center_x": 100, "center_y": 70}, {"end_size": 80},
+] + [pytest.param(p, marks=pytest.mark.xfail(strict=True, reason=why)) for p, why in [
+    ({"object_texture": "chelsea"}, "measured: NMP peak 0.69 < 0.7 (README, looms it misses)"),
+    ({"background_texture": "grass"}, "measured: NMP peak 0.86 but a single spike"),
+    ({"object_texture": "chelsea", "background_texture": "brick"}, "measured: NMP peak 0.00"),
+    ({"motion": "constant"}, "measured: NMP peak 0.22; the expansion rate falls to ~1/s"),
+]], ids=lambda p: ",".join(f"{k}={v}" for k, v in p.items()))
 def test_alarms_on_every_looming_disk(collision, params):
     r = run(collision, "looming", **params)
     assert r.alarm_frame is not None, f"no alarm; NMP peaked at {r.outputs['nmp'].max():.3f}"

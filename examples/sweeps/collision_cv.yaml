@@ -55,6 +55,15 @@ datasets:
   looming_light:
     stimulus: looming
     params: {object_lum: 255, background_lum: 0}
+  looming_loomlike:         # an approach at constant speed: the disk grows as 1/(t_c - t)
+    stimulus: looming
+    params: {motion: loomlike}
+  looming_offcentre:
+    stimulus: looming
+    params: {center_x: 30, center_y: 30}
+  looming_textured:
+    stimulus: looming
+    params: {object_texture: chelsea}
   translating:
     stimulus: translating
     params: {speed: [30, 100]}

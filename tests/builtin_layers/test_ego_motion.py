@@ -85,3 +85,24 @@ def test_warped_frame_lines_up_with_the_current_one():
     out = outputs(step, moved)
     inner = (slice(8, -8), slice(8, -8))
     assert np.abs(out["warped"] - moved)[inner].mean() < 0.3 * np.abs(base - moved)[inner].mean()
+
+
+def disk(h, w, cx, cy, r):
+    yy, xx = np.mgrid[:h, :w]
+    return np.where((xx - cx) ** 2 + (yy - cy) ** 2 <= r * r, 0.0, 200.0).astype(np.float32)
+
+
+@pytest.mark.parametrize("spread, subtracted", [(0.25, False), (0.0, True)])
+def test_a_fit_resting_on_one_object_is_not_taken_for_the_camera(spread, subtracted):
+    """An off-centre disk growing on a plain background is the only texture: the fit then
+    measures the disk (a shift away from the centre), not the camera.  With support_spread
+    the fit is not trusted and the disk's flow stays in the residual."""
+    step = Stepper(EgoMotion, support_spread=spread)
+    h, w = 48, 64
+    outputs(step, disk(h, w, 18, 14, 6))
+    outputs(step, disk(h, w, 18, 14, 6))
+    out = outputs(step, disk(h, w, 18, 14, 7.5))
+    fitted = abs(out["shift_x"]) + abs(out["shift_y"]) + abs(out["scale"]) * w
+    assert (fitted > 0.1) == subtracted, out
+    if not subtracted:
+        assert out["shift_x"] == out["shift_y"] == out["scale"] == 0.0
