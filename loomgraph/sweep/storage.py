@@ -55,6 +55,10 @@ from ..output import atomic_write_text
 MARKER = ".loomgraph-sweep"
 
 
+#: a damaged result younger than this may still be being written, so it is not quarantined
+FRESH_SECONDS = 30.0
+
+
 def now() -> str:
     return time.strftime("%Y-%m-%dT%H:%M:%S", time.localtime()) + f".{int(time.time() * 1000) % 1000:03d}"
 
@@ -144,6 +148,11 @@ class Store:
 
     def _quarantine(self, path: Path, why: str) -> None:
         import warnings
+        with contextlib.suppress(FileNotFoundError):
+            if time.time() - path.stat().st_mtime < FRESH_SECONDS:
+                # maybe still being filled (filesystems without hard links write results in
+                # place): not finished now, and left for a later read to judge
+                return None
         folder = self.root / "quarantine"
         folder.mkdir(exist_ok=True)
         target = folder / f"{path.stem}.{int(time.time() * 1000)}.json"

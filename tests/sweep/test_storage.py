@@ -82,9 +82,11 @@ def test_the_folder_belongs_to_one_sweep(prepared, tmp_path):
 
 
 @pytest.mark.parametrize("damage", ["truncated", "not a record", "another task's"])
-def test_a_damaged_result_is_quarantined_and_recomputed(prepared, damage):
+def test_a_damaged_result_is_quarantined_and_recomputed(prepared, damage, monkeypatch):
     """issue 13 item 3: a cut-short or foreign results/<id>.json raised JSONDecodeError in
     `report` and in the rerun; now it is set aside and the task counts as not finished."""
+    from loomgraph.sweep import storage
+    monkeypatch.setattr(storage, "FRESH_SECONDS", 0.0)
     task, store = prepared
     execute_task(task, str(store.root), "run-1")
     path = store.result_path(task["id"])
@@ -98,3 +100,14 @@ def test_a_damaged_result_is_quarantined_and_recomputed(prepared, damage):
     execute_task(task, str(store.root), "run-2")        # the rerun computes it again
     assert store.read_result(task["id"])["status"] == "ok"
     assert task["id"] in store.finished_ids()
+
+
+def test_a_fresh_damaged_result_is_not_finished_but_left_in_place(prepared):
+    """A result still being written (in place, on a filesystem without hard links) is not
+    quarantined while young."""
+    task, store = prepared
+    path = store.result_path(task["id"])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text('{"id": ')
+    assert task["id"] not in store.finished_ids()
+    assert path.exists() and not (store.root / "quarantine").exists()
