@@ -5,7 +5,8 @@
 # replaces the photoreceptor's frame difference, which ego-motion floods, by a looming cue
 # measured on ego-motion-compensated optical flow:
 #   ego_motion  dense DIS flow; a robust similarity fit (the camera's own image motion)
-#               is subtracted; repeated frames are detected and held
+#               is subtracted (only when it rests on texture spread over the frame, not
+#               on one object on a plain background); repeated frames are detected and held
 #   cue         expansion not explained by passing motion: d − |U| / (bearing · σ)
 #   adaptation  each pixel's steady cue (road and roadside parallax) adapts away
 #   membrane    Σ [cue − floor]+ on a leaky membrane, and the time to contact
