@@ -36,6 +36,43 @@ def _flow(preset: str, previous: np.ndarray, current: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True)
+def _solve4(m, rhs, out):
+    """Solve the 4 × 4 system ``m · out = rhs`` by Gaussian elimination with partial pivoting;
+    False (``out`` untouched) when ``m`` is singular.  Written by hand: ``np.linalg`` inside
+    Numba needs SciPy's LAPACK, which the core install does not have."""
+    a = m.copy()
+    b = rhs.copy()
+    size = 0.0
+    for i in range(4):
+        for j in range(4):
+            size = max(size, abs(a[i, j]))
+    for k in range(4):
+        pivot = k
+        for i in range(k + 1, 4):
+            if abs(a[i, k]) > abs(a[pivot, k]):
+                pivot = i
+        if abs(a[pivot, k]) <= 1e-12 * size:
+            return False
+        if pivot != k:
+            for j in range(4):
+                a[k, j], a[pivot, j] = a[pivot, j], a[k, j]
+            b[k], b[pivot] = b[pivot], b[k]
+        for i in range(k + 1, 4):
+            f = a[i, k] / a[k, k]
+            for j in range(k, 4):
+                a[i, j] -= f * a[k, j]
+            b[i] -= f * b[k]
+    x = np.empty(4)
+    for i in range(3, -1, -1):
+        acc = b[i]
+        for j in range(i + 1, 4):
+            acc -= a[i, j] * x[j]
+        x[i] = acc / a[i, i]
+    out[:] = x
+    return True
+
+
+@njit(cache=True, nogil=True)
 def fit_similarity(fu, fv, weight, iterations, inlier_px, step, fit_scale, out):
     """Robust least-squares fit of a similarity motion field to a dense flow.
 
@@ -99,10 +136,9 @@ def fit_similarity(fu, fv, weight, iterations, inlier_px, step, fit_scale, out):
             m[:, 0] = 0.0
             m[0, 0] = 1.0
             rhs[0] = 0.0
-        det = np.linalg.det(m)
-        if abs(det) < 1e-12:
+        p = np.empty(4)
+        if not _solve4(m, rhs, p):
             break
-        p = np.linalg.solve(m, rhs)
         a, b, c, d = p[0], p[1], p[2], p[3]
     out[0] = a
     out[1] = b

@@ -85,6 +85,13 @@ def test_the_demo_needs_only_the_core(tmp_path):
     assert (tmp_path / "out" / "demo" / "nmp.png").stat().st_size > 10_000
 
 
+def test_the_recommended_collision_graph_needs_only_the_core(tmp_path):
+    """Its robust fit once used np.linalg inside Numba, which needs SciPy's LAPACK."""
+    run = _blocked_cli(tmp_path, "run", "collision", "stimulus:looming", "--out", "c")
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "c" / "result.json").is_file()
+
+
 @pytest.mark.parametrize("args, extra", [
     (["run", "enhance_lime", "stimulus:looming", "--size", "24x32"], "baselines"),
     (["run", "tpm", "stimulus:looming:background_texture=brick"], "images"),

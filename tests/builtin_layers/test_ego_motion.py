@@ -106,3 +106,17 @@ def test_a_fit_resting_on_one_object_is_not_taken_for_the_camera(spread, subtrac
     assert (fitted > 0.1) == subtracted, out
     if not subtracted:
         assert out["shift_x"] == out["shift_y"] == out["scale"] == 0.0
+
+
+def test_the_fit_solves_its_normal_equations_like_lapack():
+    from loomgraph.layers.ego_motion import _solve4
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        a = rng.normal(size=(4, 4))
+        a = a @ a.T + 0.1 * np.eye(4)
+        b = rng.normal(size=4)
+        x = np.zeros(4)
+        assert _solve4(a, b, x)
+        np.testing.assert_allclose(x, np.linalg.solve(a, b), rtol=1e-9, atol=1e-12)
+    x = np.full(4, 7.0)
+    assert not _solve4(np.zeros((4, 4)), np.ones(4), x) and (x == 7.0).all()
