@@ -16,7 +16,7 @@ from .conftest import GRAPHS, REPO
 
 # the variants as they were written out in full before they became edits over tpm.yaml
 EXPANDED = Path(__file__).parent / "data" / "expanded_variants"
-VARIANTS = ["tpm_no_competition", "tpm_no_denoise", "tpm_subtractive", "tpm_g"]
+VARIANTS = ["tpm_no_competition", "tpm_no_denoise", "tpm_subtractive", "tpm_g", "tpm_g_before_log"]
 
 
 def _content_lines(path: Path) -> int:
