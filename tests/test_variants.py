@@ -16,7 +16,10 @@ from .conftest import GRAPHS, REPO
 
 # the variants as they were written out in full before they became edits over tpm.yaml
 EXPANDED = Path(__file__).parent / "data" / "expanded_variants"
-VARIANTS = ["tpm_no_competition", "tpm_no_denoise", "tpm_subtractive", "tpm_g", "tpm_g_before_log"]
+#: variant graph -> its base
+BASES = {"tpm_no_competition": "tpm", "tpm_no_denoise": "tpm", "tpm_subtractive": "tpm",
+         "tpm_g": "tpm", "tpm_g_before_log": "tpm_g", "fu_2018_lgmds_cs": "fu_2018"}
+VARIANTS = list(BASES)
 
 
 def _content_lines(path: Path) -> int:
@@ -25,9 +28,9 @@ def _content_lines(path: Path) -> int:
 
 
 @pytest.mark.parametrize("name", VARIANTS)
-def test_variant_is_a_few_lines_over_tpm(name):
+def test_variant_is_a_few_lines_over_its_base(name):
     text = (GRAPHS / f"{name}.yaml").read_text()
-    assert "base: tpm" in text and "edits:" in text
+    assert f"base: {BASES[name]}\n" in text and "edits:" in text
     assert _content_lines(GRAPHS / f"{name}.yaml") <= 15
     assert _content_lines(GRAPHS / f"{name}.yaml") * 4 < _content_lines(EXPANDED / f"{name}.yaml")
 
