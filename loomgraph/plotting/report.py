@@ -14,20 +14,27 @@ MAX_CURVES = 12          # per panel: more curves stop being readable
 MAX_BARS = 40
 
 
+def _panel_grid(n: int, width: float, height: float):
+    """A figure of ``n`` panels (at least one), three to a row, each ``width`` × ``height``
+    inches; the unused cells of the last row hidden."""
+    n = max(1, n)
+    cols = min(3, n)
+    rows = math.ceil(n / cols)
+    fig = figure(width * cols, height * rows)
+    axes = fig.subplots(rows, cols, squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    return fig, axes
+
+
 def nmp_curves(title: str, panels: dict[str, list[dict[str, Any]]],
                thresholds: dict[str, float | None], curve: str = "nmp") -> bytes:
     """One panel per model: the ``curve`` output of each run over frames, alarms marked.
 
     ``panels`` maps a panel title to rows with ``label``, ``values`` and ``alarm_frame``.
     """
-    n = max(1, len(panels))
-    cols = min(3, n)
-    rows = math.ceil(n / cols)
-    fig = figure(4.2 * cols, 3.0 * rows)
-    axes = fig.subplots(rows, cols, squeeze=False)
+    fig, axes = _panel_grid(len(panels), 4.2, 3.0)
     from matplotlib import colormaps
-    for ax in axes.flat[n:]:
-        ax.set_visible(False)
     for ax, (name, runs) in zip(axes.flat, panels.items()):
         shown = runs[:MAX_CURVES]
         for i, run in enumerate(shown):
@@ -98,13 +105,7 @@ def trends(title: str, key: str, panels: dict[str, dict[str, list[tuple[float, f
     Several values at one x (e.g. noise seeds) are drawn as dots and joined by their mean;
     a missing value (None: e.g. no alarm) is left out of the mean.
     """
-    n = max(1, len(panels))
-    cols = min(3, n)
-    rows = math.ceil(n / cols)
-    fig = figure(4.6 * cols, 3.3 * rows)
-    axes = fig.subplots(rows, cols, squeeze=False)
-    for ax in axes.flat[n:]:
-        ax.set_visible(False)
+    fig, axes = _panel_grid(len(panels), 4.6, 3.3)
     for ax, (ylabel, series) in zip(axes.flat, panels.items()):
         for i, (name, pairs) in enumerate(series.items()):
             by_x: dict[float, list[float]] = {}
