@@ -166,9 +166,12 @@ def _execute(client, scheduler, sweep, store, todo, report, progress) -> None:
                 # what has finished, and let a rerun do the rest
                 for other in futures:
                     other.cancel()
+                # count what is on disk: tasks that finished while this reply was on its
+                # way have results the replies processed so far do not include
+                done = len(store.finished_ids() & {t["id"] for t in todo})
                 raise LoomgraphError(
                     f"{store.root}: cannot write the results ({row['error']}) after "
-                    f"{report.ok} of {len(todo)} tasks of this run finished; the finished "
+                    f"{done} of {len(todo)} tasks of this run finished; the finished "
                     f"results are kept: free space and rerun the same command to do the rest")
             if row.get("status") == "ok":
                 report.ok += 1

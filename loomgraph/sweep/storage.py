@@ -51,6 +51,7 @@ from typing import Any, Iterable, Iterator
 
 from ..errors import LoomgraphError
 from ..output import atomic_write_text
+from .record import problem
 
 MARKER = ".loomgraph-sweep"
 
@@ -144,6 +145,9 @@ class Store:
             return None
         if not isinstance(record, dict) or record.get("id", task_id) != task_id:
             return self._quarantine(path, "not the record of this task")
+        why = problem({"id": task_id, **record})
+        if why is not None:          # e.g. a metric written as text: report would fail on it
+            return self._quarantine(path, why)
         return record
 
     def _quarantine(self, path: Path, why: str) -> None:

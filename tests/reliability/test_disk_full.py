@@ -9,6 +9,7 @@ with ENOSPC.
 
 import hashlib
 import os
+import re
 import subprocess
 import sys
 import time
@@ -150,6 +151,9 @@ def test_sweep_on_a_full_disk(small_disk, tmp_path):
     assert "No space left on device" in line and "rerun" in line
     kept = {k: v for k, v in digest(out).items() if k.startswith("results/")}
     assert len(kept) >= 2
+    # issue 13: the count said 8 while 9 results were on disk; it must count the disk
+    said = re.search(r"after (\d+) of (\d+) tasks", line)
+    assert said and int(said.group(1)) == len(kept), (line, sorted(kept))
     assert not [p for p in out.rglob("*.json") if p.stat().st_size == 0]
     small_disk.free()
     proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=300)

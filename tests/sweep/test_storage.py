@@ -81,10 +81,18 @@ def test_the_folder_belongs_to_one_sweep(prepared, tmp_path):
         store.prepare("other", "", {"tasks": []})
 
 
-@pytest.mark.parametrize("damage", ["truncated", "not a record", "another task's"])
+def _retyped(good: str, key: str, value) -> str:
+    record = json.loads(good)
+    record["metrics"][key] = value
+    return json.dumps(record)
+
+
+@pytest.mark.parametrize("damage", ["truncated", "not a record", "another task's",
+                                    "metric as text", "metric as list", "curve as text"])
 def test_a_damaged_result_is_quarantined_and_recomputed(prepared, damage, monkeypatch):
     """issue 13 item 3: a cut-short or foreign results/<id>.json raised JSONDecodeError in
-    `report` and in the rerun; now it is set aside and the task counts as not finished."""
+    `report` and in the rerun, and a wrongly typed metric a TypeError in `report`; now it is
+    set aside and the task counts as not finished."""
     from loomgraph.sweep import storage
     monkeypatch.setattr(storage, "FRESH_SECONDS", 0.0)
     task, store = prepared
@@ -92,7 +100,11 @@ def test_a_damaged_result_is_quarantined_and_recomputed(prepared, damage, monkey
     path = store.result_path(task["id"])
     good = path.read_text()
     path.write_text({"truncated": good[:len(good) // 2], "not a record": "[1, 2]",
-                     "another task's": json.dumps({**json.loads(good), "id": "0" * 16})}[damage])
+                     "another task's": json.dumps({**json.loads(good), "id": "0" * 16}),
+                     "metric as text": _retyped(good, "nmp_max", "abc"),
+                     "metric as list": _retyped(good, "alarm_frame", [1, 2]),
+                     "curve as text": json.dumps({**json.loads(good), "curves": {"nmp": "x"}}),
+                     }[damage])
     with pytest.warns(UserWarning, match="damaged result"):
         assert task["id"] not in store.finished_ids()
     assert not path.exists()
@@ -111,3 +123,17 @@ def test_a_fresh_damaged_result_is_not_finished_but_left_in_place(prepared):
     path.write_text('{"id": ')
     assert task["id"] not in store.finished_ids()
     assert path.exists() and not (store.root / "quarantine").exists()
+
+
+def test_report_sets_aside_a_wrongly_typed_metric(prepared, monkeypatch, tmp_path):
+    """issue 13: a result whose metric had the wrong type made `report` raise TypeError."""
+    from loomgraph.report import build_report
+    from loomgraph.sweep import storage
+    monkeypatch.setattr(storage, "FRESH_SECONDS", 0.0)
+    task, store = prepared
+    execute_task(task, str(store.root), "run-1")
+    path = store.result_path(task["id"])
+    path.write_text(_retyped(path.read_text(), "nmp_max", "abc"))
+    with pytest.warns(UserWarning, match=r"metrics\.nmp_max: should be a number"):
+        out = build_report(store.root, tmp_path / "report.html")
+    assert out.is_file() and not path.exists()
