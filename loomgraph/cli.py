@@ -15,6 +15,7 @@ from pathlib import Path
 
 from . import __version__, console
 from .errors import LoomgraphError
+from .folders import make_folder
 from .graphfiles import bundled
 from .inputs import (frame_rate, graph_path, open_input, out_path,  # noqa: F401 (commands/)
                      parse_sets, parse_size)
@@ -42,7 +43,7 @@ def cmd_run(args) -> int:
         source = live.pace(source, fps)
     out = Path(args.out)
     if streaming:
-        out.mkdir(parents=True, exist_ok=True)
+        make_folder(out)
         log_path = out / "alarms.log"
         log_path.unlink(missing_ok=True)
         alarms = live.AlarmLog(source, fps, log_path=log_path, alarm=graph.roles.get("alarm"))
@@ -243,17 +244,34 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout.flush()       # inside the try: a closed pipe shows here, not at exit
         return status
     except LoomgraphError as exc:
-        print(f"loomgraph: error: {exc}", file=sys.stderr)
+        # one line whatever the message holds (a library's reason may span several)
+        print(f"loomgraph: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         print("loomgraph: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:
-        # the reader of our output went away (`loomgraph layers | head -1`): stop quietly;
-        # stdout goes to /dev/null so that flushing it at exit does not fail again
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        return 0
+        return _closed_pipe()
+    except OSError as exc:
+        # the last resort for a path no check foresaw (a name too long, a link loop, EIO):
+        # the commands turn the OSErrors they expect into LoomgraphErrors with a fix
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"loomgraph: error: {where}{exc.strerror or exc}; check the path", file=sys.stderr)
+        return 2
+    except MemoryError:
+        # the last resort: allocations that scale with the input are checked against
+        # LOOMGRAPH_MEMORY_LIMIT before they are made (docs/errors.md, ResourceError)
+        print("loomgraph: error: out of memory; use a smaller --size or fewer probes",
+              file=sys.stderr)
+        return 2
+
+
+def _closed_pipe() -> int:
+    """The reader of our output went away (`loomgraph layers | head -1`): stop quietly;
+    stdout goes to /dev/null so that flushing it at exit does not fail again."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    return 0
 
 
 if __name__ == "__main__":

@@ -147,7 +147,8 @@ def all_combinations() -> list[tuple[str, str]]:
 def write_all(folder: Path = COMBOS) -> list[Path]:
     """Write every combination into ``folder``; returns the paths."""
     from .output import atomic_write_text
-    folder.mkdir(parents=True, exist_ok=True)
+    from .folders import make_folder
+    make_folder(folder)
     paths = []
     for cue, enhancer in all_combinations():
         path = folder / f"{stem(cue, enhancer)}.yaml"

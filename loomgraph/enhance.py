@@ -281,8 +281,5 @@ def enhance_frames(frames: Iterable[np.ndarray], graph=None, *, method: str | No
 
 def _make_parent(path: Path) -> None:
     """Create the folder of an output file, or raise a one-line LoomgraphError."""
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise LoomgraphError(f"{path.parent}: cannot create the output folder "
-                             f"({exc.strerror or exc}); choose another --out") from None
+    from .folders import make_folder
+    make_folder(path.parent)

@@ -117,8 +117,8 @@ def parse_yaml(text: str, file: str = "<string>") -> Document:
         line = mark.line + 1 if mark is not None else None
         problem = exc.problem or exc.context or "invalid YAML"
         raise GraphFileError(f"YAML syntax error: {problem}", file=file, line=line) from None
-    except yaml.YAMLError as exc:
-        raise GraphFileError(f"YAML error: {exc}", file=file) from None
+    except yaml.YAMLError as exc:     # e.g. a NUL byte (the reader's error spans two lines)
+        raise GraphFileError(f"YAML error: {' '.join(str(exc).split())}", file=file) from None
     except RecursionError:
         # PyYAML composes nested collections recursively: a few hundred unclosed '[' exhaust
         # Python's stack before any of our checks can run
@@ -142,6 +142,9 @@ def read_yaml(path: str | Path) -> Document:
         raise GraphFileError("permission denied; check the file's permissions", file=str(path)) from None
     except UnicodeDecodeError as exc:
         raise GraphFileError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", file=str(path)) from None
+    except OSError as exc:       # a symbolic-link loop, a name too long, an I/O error, ...
+        raise GraphFileError(f"cannot read the file ({exc.strerror or exc}); check the path",
+                             file=str(path)) from None
     return parse_yaml(text, str(path))
 
 

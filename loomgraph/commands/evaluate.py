@@ -138,12 +138,8 @@ def _report(evaluations, rules, clips) -> str:
 
 def _write(out, text: str, data: dict) -> None:
     from ..output import atomic_write_text
-    folder = Path(out)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise LoomgraphError(f"--out {out}: cannot create the folder ({exc.strerror or exc})") \
-            from None
+    from ..folders import make_folder
+    folder = make_folder(out)
     atomic_write_text(folder / "evaluation.md", text + "\n")
     atomic_write_text(folder / "evaluation.json", json.dumps(data, indent=1, default=str))
 

@@ -28,7 +28,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from ..errors import LoomgraphError, ParameterError, did_you_mean
+from ..errors import ParameterError, did_you_mean
+from ..folders import make_folder
 
 
 @dataclass(frozen=True)
@@ -111,11 +112,7 @@ def reproduce(chapter: str, options: Options, *, only: Iterable[str] = (), force
     if chapter not in known:
         raise ParameterError(f"unknown chapter {chapter!r}{did_you_mean(chapter, known)}")
     folder = Path(options.out_dir) / chapter
-    try:
-        (folder / "sections").mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise LoomgraphError(f"{folder}: cannot create the output folder "
-                             f"({exc.strerror or exc}); choose another --out") from None
+    make_folder(folder / "sections")
     only = list(only)
     parts = []
     for name in known[chapter]:

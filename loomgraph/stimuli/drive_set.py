@@ -19,7 +19,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
 from ..output import atomic_write_bytes
 from . import generate
 from .drive import DriveParams, contact_frame
@@ -53,11 +52,8 @@ def write_drive_set(folder: str | os.PathLike, *, seed: int = 0, takes: int = 2,
                     size=(96, 128), fps: float = 30.0) -> list[dict]:
     """Render every scenario ``takes`` times (different shake and texture placement) into
     ``folder`` (created), as ``NAME_tK.npy``; returns the labels' rows."""
-    out = Path(folder)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"{out}: cannot create the folder ({exc.strerror or exc})") from None
+    from ..folders import make_folder
+    out = make_folder(folder)
     rows = []
     for take in range(takes):
         for i, (name, (params, notes)) in enumerate(SCENARIOS.items()):

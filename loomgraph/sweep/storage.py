@@ -132,6 +132,9 @@ class Store:
             return json.loads(path.read_text(encoding="utf-8"))
         except (FileNotFoundError, NotADirectoryError):   # NotADirectory: the folder is a file
             return None
+        except OSError as exc:        # a link loop, a folder named like the file, EIO, ...
+            raise LoomgraphError(f"{path}: cannot read ({exc.strerror or exc}); check the sweep "
+                                 "folder") from None
 
     def read_result(self, task_id: str) -> dict[str, Any] | None:
         """The task's result, or None; a damaged file (cut short, not JSON, not a record of

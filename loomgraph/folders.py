@@ -1,0 +1,27 @@
+"""Output folders: created with their parents, or one LoomgraphError line saying why not.
+
+Every command that writes a folder (``run --out``, ``combine --all --out``, ``enhance``,
+``reproduce``, ``evaluate``, ``stimuli drive-set``) creates it here, so a path under a file,
+a device (``/dev/null/x``), ``/proc`` or a read-only disk gives the same one-line error.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from .errors import LoomgraphError
+
+
+def make_folder(path: str | os.PathLike) -> Path:
+    """Create ``path`` (and its parents) if needed; return it as a Path."""
+    folder = Path(path)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise LoomgraphError(f"{folder}: exists and is not a folder; choose another --out") \
+            from None
+    except OSError as exc:
+        raise LoomgraphError(f"{folder}: cannot create the output folder "
+                             f"({exc.strerror or exc}); choose another --out") from None
+    return folder
