@@ -118,3 +118,29 @@ def test_a_scheduler_file_gives_its_address(tmp_path):
     assert scheduler_address(str(path)) == "tcp://127.0.0.1:8786"
     assert scheduler_address("tcp://10.0.0.5:8786") == "tcp://10.0.0.5:8786"
     assert scheduler_address("localhost:8786") == "localhost:8786"
+
+
+def _hostile(tmp_path, kind):
+    if kind == "link loop":
+        os.symlink(tmp_path / "loop", tmp_path / "loop")
+        return str(tmp_path / "loop")
+    if kind == "name too long":
+        return str(tmp_path / ("a" * 300))
+    if kind == "under a device":
+        return "/dev/null/x"
+    (tmp_path / "nul.yaml").write_bytes(b"\x00loomgraph: 1\n")
+    return str(tmp_path / "nul.yaml")
+
+
+@pytest.mark.parametrize("kind", ["link loop", "name too long", "under a device", "NUL byte"])
+@pytest.mark.parametrize("command", ["validate", "sweep", "report", "render", "combine"])
+def test_odd_paths_found_by_the_cli_fuzz_are_one_error(tmp_path, capsys, kind, command):
+    """Cases tests/reliability/test_fuzz_cli.py found (tracebacks before): a symbolic link to
+    itself, a name longer than the filesystem takes, a path under /dev/null, a NUL byte."""
+    path = _hostile(tmp_path, kind)
+    args = {"validate": ["validate", path],
+            "sweep": ["sweep", path, "--out", str(tmp_path / "o"), "--dry-run"],
+            "report": ["report", path], "render": ["render", path],
+            "combine": ["combine", "--all", "--out", path]}[command]
+    assert main(args) == 2
+    one_error_line(capsys)
