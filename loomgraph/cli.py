@@ -28,10 +28,13 @@ def cmd_run(args) -> int:
     done, and each frame's latency goes to ``latency.csv``.  Ctrl-C stops any run
     cleanly: the results so far are written, and the exit status is 130."""
     from . import load, live
-    from .output import atomic_write_text, write_result
+    from .output import LATENCY_CSV, clean_run_folder, retire_run, write_result
     graph = load(graph_path(args.graph), overrides=parse_sets(args.set))
     size = parse_size(args.size) or graph.size
     streaming = args.live or args.realtime or live.is_live(args.input)
+    if size is not None:          # before a stimulus is rendered or a frame read
+        from .runtime import check_memory
+        check_memory(graph, size, args.fps, probes=args.probe)
     if args.live or live.is_live(args.input):
         source = live.open_capture(args.input)
     else:
@@ -41,10 +44,11 @@ def cmd_run(args) -> int:
     if args.realtime:
         source = live.pace(source, fps)
     out = Path(args.out)
+    clean_run_folder(out)         # what dead runs left there (the folder is written at the end)
     if streaming:
         out.mkdir(parents=True, exist_ok=True)
+        retire_run(out)           # this run's alarms.log is written as the alarms happen
         log_path = out / "alarms.log"
-        log_path.unlink(missing_ok=True)
         alarms = live.AlarmLog(source, fps, log_path=log_path, alarm=graph.roles.get("alarm"))
         _warm_up(graph, source, size, fps, args)
         print(f"{graph.name}: reading {source.name} as it comes (Ctrl-C to stop)", flush=True)
@@ -55,12 +59,11 @@ def cmd_run(args) -> int:
                        progress=bar,
                        chunk=1 if streaming else (progress_chunk(size) if bar else 256),
                        on_chunk=alarms, stop_on_interrupt=True)
-    files = write_result(result, out, plot=not args.no_plot)
-    if alarms is not None:
-        files["latency"] = out / "latency.csv"
-        atomic_write_text(files["latency"], alarms.csv())
-        if alarms.onsets:
-            files["alarms"] = out / "alarms.log"
+    extra = {LATENCY_CSV: alarms.csv()} if alarms is not None else None
+    files = write_result(result, out, plot=not args.no_plot, extra=extra,
+                         keep=("alarms.log",) if alarms is not None else ())
+    if alarms is not None and alarms.onsets:
+        files["alarms"] = out / "alarms.log"
     rate = result.frames / result.elapsed_s if result.elapsed_s else float("nan")
     alarm = "none" if result.alarm_frame is None else f"frame {result.alarm_frame}"
     print(f"{graph.name} on {result.source}: {result.frames} frames at {result.fps:g} fps, "

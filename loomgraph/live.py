@@ -97,10 +97,12 @@ def open_capture(spec: str) -> LiveSource:
 
 
 def _open(cv2, target, spec):
+    from .quiet import captured_stderr
     level = cv2.utils.logging.getLogLevel()
     cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_SILENT)
     try:
-        capture = cv2.VideoCapture(target)
+        with captured_stderr():      # FFmpeg's own "[tcp @ 0x...] Connection refused" line
+            capture = cv2.VideoCapture(target)
     finally:
         cv2.utils.logging.setLogLevel(level)
     if not capture.isOpened():

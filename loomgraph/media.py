@@ -59,6 +59,7 @@ from pathlib import Path
 import numpy as np
 
 from loomgraph.errors import InputError
+from loomgraph.quiet import captured_stderr
 from loomgraph.preprocess import ALLOWED_DTYPES, preprocess, preprocess_blocks  # noqa: F401
 
 VIDEO_EXTENSIONS = (".mp4", ".avi", ".mov", ".mkv", ".webm")
@@ -93,6 +94,9 @@ class FrameSource:
     """The (T, H, W[, 3]) array behind the frames, when there is one (arrays,
     ``.npy`` files, stimuli): :func:`preprocess_blocks` then converts whole
     blocks of frames at a time."""
+    frame_shape: tuple[int, ...] | None = field(default=None, compare=False)
+    """One raw frame's shape, (H, W) or (H, W, 3), when known without reading a frame: the
+    run's memory budget (:mod:`loomgraph.budget`) is checked before the first frame."""
 
     def __iter__(self) -> Iterator[np.ndarray]:
         """Yield the raw frames from the start of the input."""
@@ -173,7 +177,9 @@ def video_fps(path: str | os.PathLike) -> float | None:
         raise InputError(f"{p}: no such file or folder; check the path")
     _check_regular(p)
     _check_readable(p)
-    fps, _ = _probe_video(p)
+    with warnings.catch_warnings():      # open_source warns about a guessed rate once
+        warnings.simplefilter("ignore")
+        fps, _, _ = _probe_video(p)
     return fps
 
 
@@ -206,8 +212,11 @@ def _check_readable(path: Path) -> None:
 # --------------------------------------------------------------------------- video
 
 
-def _probe_video(path: Path) -> tuple[float | None, int | None]:
-    """Open a video once to check it decodes and read its rate and frame count."""
+def _probe_video(path: Path) -> tuple[float | None, int | None, tuple[int, int, int] | None]:
+    """Open a video once to check it decodes and read its rate, frame count and frame shape.
+
+    A file with no header (no duration: the tail of a cut file, a raw elementary stream) gets
+    a rate FFmpeg guesses (25 fps) and no frame count: that is said in a warning."""
     import av
 
     try:
@@ -215,13 +224,26 @@ def _probe_video(path: Path) -> tuple[float | None, int | None]:
             if not container.streams.video:
                 raise InputError(f"{path}: the file has no video stream; give a video file")
             stream = container.streams.video[0]
-            rate = stream.average_rate or stream.guessed_rate
+            headerless = container.duration is None and not stream.frames
+            average = stream.average_rate          # None: the container records no rate
+            rate = average or stream.guessed_rate
             fps = float(rate) if rate else None
             n_frames = int(stream.frames) if stream.frames else None
+            shape = (int(stream.height), int(stream.width), 3) if stream.width and \
+                stream.height else None
     except av.FFmpegError as exc:
         raise InputError(f"{path}: not a decodable video ({_av_reason(exc)}); the file may be "
                          f"truncated or corrupt, re-encode or re-download it") from None
-    return fps, n_frames
+    guessed = f"the frame rate ({fps:g} fps) is guessed" if fps else "no frame rate is known"
+    if headerless:
+        warnings.warn(f"{path}: the file has no header (it may be the tail of a cut file or a raw "
+                      f"stream): {guessed} and the frame count is unknown; give --fps, or "
+                      f"re-encode the video into a container", stacklevel=3)
+    elif not average:
+        warnings.warn(f"{path}: the container records no frame rate: {guessed}; give --fps",
+                      stacklevel=3)
+    return fps, n_frames, shape
+
 
 
 def _av_reason(exc: Exception) -> str:
@@ -231,7 +253,7 @@ def _av_reason(exc: Exception) -> str:
 
 
 def _video_source(path: Path) -> FrameSource:
-    fps, n_frames = _probe_video(path)
+    fps, n_frames, shape = _probe_video(path)
 
     def frames() -> Iterator[np.ndarray]:
         import av
@@ -253,7 +275,7 @@ def _video_source(path: Path) -> FrameSource:
             warnings.warn(f"{path}: decoded {index} of the {n_frames} frames the container "
                           f"records; the file may be truncated", stacklevel=2)
 
-    return FrameSource(str(path), fps, n_frames, frames)
+    return FrameSource(str(path), fps, n_frames, frames, frame_shape=shape)
 
 
 # --------------------------------------------------------------------------- images
@@ -295,11 +317,13 @@ def _read_image(path: Path) -> np.ndarray:
     import cv2
 
     _check_regular(path)
-    image = cv2.imread(str(path), cv2.IMREAD_ANYCOLOR)
+    with captured_stderr() as opencv:        # libpng/libtiff/OpenCV write their own lines
+        image = cv2.imread(str(path), cv2.IMREAD_ANYCOLOR)
     if image is None:
         _check_readable(path)
+        reason = f": {opencv.reason}" if opencv.reason else ""
         raise InputError(f"{path}: cannot decode this image (corrupt or not really "
-                         f"{path.suffix.lower()}); replace or remove it")
+                         f"{path.suffix.lower()}{reason}); replace or remove it")
     if image.ndim == 3 and image.shape[2] == 3:
         image = cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
     elif image.ndim == 3 and image.shape[2] == 1:
@@ -338,7 +362,8 @@ def _array_source(array: np.ndarray, name: str) -> FrameSource:
         for index in range(array.shape[0]):
             yield array[index]
 
-    return FrameSource(name, None, int(array.shape[0]), frames, array=array)
+    return FrameSource(name, None, int(array.shape[0]), frames, array=array,
+                       frame_shape=tuple(int(s) for s in array.shape[1:]))
 
 
 def _npy_source(path: Path) -> FrameSource:
@@ -400,7 +425,7 @@ def _npz_source(path: Path) -> FrameSource:
             raise InputError(f"{where}: cannot read frame {index} ({_short(exc)}); the archive "
                              f"is corrupt, save it again") from None
 
-    return FrameSource(where, None, int(shape[0]), frames)
+    return FrameSource(where, None, int(shape[0]), frames, frame_shape=frame_shape)
 
 
 def _read_header(fp) -> tuple[tuple[int, ...], bool, np.dtype] | None:

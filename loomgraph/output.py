@@ -14,10 +14,12 @@ the run is interrupted.
 * ``nmp.png`` — a plot of the scalar outputs (see :mod:`loomgraph.plotting.run`);
 * ``result.json`` — the summary and the per-frame scalar outputs.
 
-``result.json`` is written last, so its presence means the other files of that
-run are complete.  An ``outputs.npz``, ``probes.npz`` or ``nmp.png`` left in the
-folder by an earlier run that this run does not produce is removed, so the
-folder never mixes files from two runs.
+``result.json`` says whether the run is complete (``"complete": false`` for a run stopped
+early by Ctrl-C, with ``frames`` the number of frames done) and lists the files of its run.
+The files of a run appear together or not at all: they are written into a hidden staging
+folder and moved into place only when all are complete (:mod:`loomgraph.run_folder`), so
+the folder never mixes files from two runs; a file of an earlier run that this run does
+not produce is removed.
 
 A failure to write (a read-only folder, a full disk) raises
 :class:`loomgraph.errors.LoomgraphError` with a one-line message naming the file.
@@ -32,7 +34,8 @@ import math
 import os
 import tempfile
 import zipfile
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
+from typing import BinaryIO
 from pathlib import Path
 
 import numpy as np
@@ -45,15 +48,21 @@ FRAMES_CSV = "frames.csv"
 OUTPUTS_NPZ = "outputs.npz"
 PROBES_NPZ = "probes.npz"
 PLOT_PNG = "nmp.png"   # the plot's file name (a contract of `loomgraph run`), not an output name
+LATENCY_CSV = "latency.csv"      # live runs: each frame's latency
+ALARMS_LOG = "alarms.log"        # live runs: alarm onsets, appended as they happen
+RUN_FILES = (FRAMES_CSV, OUTPUTS_NPZ, PROBES_NPZ, PLOT_PNG, LATENCY_CSV, ALARMS_LOG, RESULT_JSON)
+"""Every file a run writes: one of these left by an earlier run is removed at the commit."""
 
 
 # --------------------------------------------------------------------------- atomic writes
 
 
-def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
+def atomic_write_bytes(path: str | os.PathLike, data: bytes | Callable[[BinaryIO], None]) -> None:
     """Write ``data`` to ``path`` so that readers never see a partial file.
 
-    The bytes go to a temporary file in the same folder, which is flushed and
+    ``data`` is the bytes, or a function that writes them to the file object it is given
+    (so that a large file need not be built in memory first).  The bytes go to a
+    temporary file ``.NAME.p<pid>.XXXX.tmp`` in the same folder, which is flushed and
     fsynced and then renamed over ``path`` with :func:`os.replace`.  The new file
     gets the usual permissions for a new file (0666 minus the umask).  On any
     failure the temporary file is removed, ``path`` is left as it was, and
@@ -63,10 +72,14 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
     folder = path.parent
     tmp_name = None
     try:
-        fd, tmp_name = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
+        fd, tmp_name = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.p{os.getpid()}.",
+                                        suffix=".tmp")
         try:
             with os.fdopen(fd, "wb") as handle:
-                handle.write(data)
+                if callable(data):
+                    data(handle)
+                else:
+                    handle.write(data)
                 handle.flush()
                 os.fsync(handle.fileno())
                 if hasattr(os, "fchmod"):
@@ -123,58 +136,59 @@ def _fsync_folder(folder: Path) -> None:
 # --------------------------------------------------------------------------- result files
 
 
-def write_result(result: Result, out_dir: str | os.PathLike, *, plot: bool = True) -> dict[str, Path]:
+def write_result(result: Result, out_dir: str | os.PathLike, *, plot: bool = True,
+                 extra: Mapping[str, str] | None = None, keep: tuple[str, ...] = ()
+                 ) -> dict[str, Path]:
     """Write ``result`` into ``out_dir`` (created if needed) and return the files written.
 
     The returned mapping is keyed by file kind — ``"json"``, ``"csv"``,
     ``"outputs"``, ``"probes"``, ``"plot"`` — and holds only the files this call
     wrote (``outputs`` and ``probes`` only when there is something to store,
-    ``plot`` only when ``plot`` is true).  See the module docstring for the
-    contents of each file.  Raises :class:`LoomgraphError` if the folder cannot
-    be created or written.
+    ``plot`` only when ``plot`` is true).  ``extra`` maps more file names of the run
+    (one of :data:`RUN_FILES`, e.g. ``latency.csv``) to their text; they are keyed by
+    their stem.  The files appear together or not at all (:mod:`loomgraph.run_folder`);
+    the earlier run's files that this run does not write are removed, except ``keep``.
+    See the module docstring for the contents of each file.  Raises
+    :class:`LoomgraphError` if the folder cannot be created or written.
     """
-    out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except FileExistsError:
-        raise LoomgraphError(f"{out}: exists and is not a folder; choose another output "
-                             f"folder") from None
-    except OSError as exc:
-        raise LoomgraphError(f"{out}: cannot create the output folder ({exc.strerror or exc})") from None
+    from loomgraph.run_folder import RunFolder
 
     scalars = result.scalar_outputs()
     for name, values in scalars.items():
         if values.shape[0] != result.frames:
             raise ValueError(f"output {name!r} has {values.shape[0]} values but the result has "
                              f"{result.frames} frames")
-    written: dict[str, Path] = {}
+    out = Path(out_dir)
+    with RunFolder(out, RUN_FILES) as folder:
+        staged: dict[str, str] = {"csv": FRAMES_CSV}
+        atomic_write_text(folder.path(FRAMES_CSV), _frames_csv(result, scalars))
+        optional = {"outputs": (OUTPUTS_NPZ, result.frame_outputs()),
+                    "probes": (PROBES_NPZ, dict(result.probes))}
+        for kind, (name, arrays) in optional.items():
+            if arrays:
+                atomic_write_bytes(folder.path(name), _npz_writer(arrays))
+                staged[kind] = name
+        if plot:
+            from loomgraph.plotting.run import plot_result
 
-    written["csv"] = out / FRAMES_CSV
-    atomic_write_text(written["csv"], _frames_csv(result, scalars))
+            staged["plot"] = PLOT_PNG
+            atomic_write_bytes(folder.path(PLOT_PNG), plot_result(result))
+        for name, text in (extra or {}).items():
+            staged[Path(name).stem] = name
+            atomic_write_text(folder.path(name), text)
+        staged["json"] = RESULT_JSON
+        atomic_write_text(folder.path(RESULT_JSON), _summary_json(result, scalars, staged))
+        folder.commit(list(staged.values()), keep=keep)
+    return {kind: out / name for kind, name in staged.items()}
 
-    optional = {
-        "outputs": (out / OUTPUTS_NPZ, result.frame_outputs()),
-        "probes": (out / PROBES_NPZ, dict(result.probes)),
-    }
-    for kind, (path, arrays) in optional.items():
-        if arrays:
-            atomic_write_bytes(path, _npz_bytes(arrays))
-            written[kind] = path
-        else:
-            _remove_stale(path)
 
-    if plot:
-        from loomgraph.plotting.run import plot_result
-
-        written["plot"] = out / PLOT_PNG
-        atomic_write_bytes(written["plot"], plot_result(result))
-    else:
-        _remove_stale(out / PLOT_PNG)
-
-    written["json"] = out / RESULT_JSON
+def _summary_json(result: Result, scalars: dict[str, np.ndarray], files: dict[str, str]) -> str:
+    """``result.json``: the summary, whether the run is complete, and the per-frame scalars."""
     summary = {
         "graph": result.graph,
+        "complete": not result.interrupted,
         "frames": int(result.frames),
+        "frames_expected": result.frames_expected,
         "fps": result.fps,
         "alarm_frame": result.alarm_frame,
         "roles": result.roles,
@@ -185,11 +199,27 @@ def write_result(result: Result, out_dir: str | os.PathLike, *, plot: bool = Tru
         "outputs": {name: values for name, values in scalars.items()},
         "frame_outputs": sorted(result.frame_outputs()),
         "probes": sorted(result.probes),
-        "files": {kind: path.name for kind, path in written.items()},
+        "files": dict(files),
     }
-    text = json.dumps(to_jsonable(summary), indent=1, allow_nan=False) + "\n"
-    atomic_write_text(written["json"], text)
-    return written
+    return json.dumps(to_jsonable(summary), indent=1, allow_nan=False) + "\n"
+
+
+def clean_run_folder(out_dir: str | os.PathLike) -> None:
+    """Finish or remove what dead runs left in ``out_dir`` (:func:`loomgraph.run_folder.clean`);
+    called when a run starts."""
+    from loomgraph.run_folder import clean
+
+    clean(Path(out_dir), RUN_FILES)
+
+
+def retire_run(out_dir: str | os.PathLike) -> None:
+    """Remove the files of the run in ``out_dir`` (result.json first), for a live run whose
+    ``alarms.log`` is written into the folder as the alarms happen: the folder never shows
+    that log beside an earlier run's results."""
+    out = Path(out_dir)
+    clean_run_folder(out)
+    for name in (RESULT_JSON, *RUN_FILES):
+        _remove_stale(out / name)
 
 
 def to_jsonable(value):
@@ -242,19 +272,21 @@ def _csv_number(value) -> str:
     return repr(value) if math.isfinite(value) else ""
 
 
-def _npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
-    """An uncompressed .npz archive of ``arrays`` as bytes, readable by ``numpy.load``.
+def _npz_writer(arrays: Mapping[str, np.ndarray]) -> Callable[[BinaryIO], None]:
+    """A writer of an uncompressed .npz archive of ``arrays``, readable by ``numpy.load``,
+    streamed into the file (probes of a long run are not copied into memory first).
 
     The archive is built member by member (as ``numpy.savez`` does) rather than
     through ``numpy.savez(**arrays)``, so that any key works, including ones that
     clash with that function's own argument names such as ``file``.
     """
-    buffer = io.BytesIO()
-    with zipfile.ZipFile(buffer, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as archive:
-        for key, value in arrays.items():
-            with archive.open(f"{key}.npy", "w", force_zip64=True) as member:
-                np.lib.format.write_array(member, np.asanyarray(value), allow_pickle=False)
-    return buffer.getvalue()
+    def write(handle: BinaryIO) -> None:
+        with zipfile.ZipFile(handle, "w", compression=zipfile.ZIP_STORED,
+                             allowZip64=True) as archive:
+            for key, value in arrays.items():
+                with archive.open(f"{key}.npy", "w", force_zip64=True) as member:
+                    np.lib.format.write_array(member, np.asanyarray(value), allow_pickle=False)
+    return write
 
 
 def _remove_stale(path: Path) -> None:

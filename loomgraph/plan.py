@@ -139,14 +139,24 @@ def bind_arg(arg: Arg, *, view: Callable[[Arg], object], t, constant=None):
     return constant(arg) if constant is not None else arg.value
 
 
+def _planned_rings(graph: Graph, context: Context):
+    """(port, its depth and windowing, its shape at the context's size) for every ring."""
+    return [(ref, bp, bind_shape(graph, ref, context.height, context.width))
+            for ref, bp in buffer_depths(graph, context).items()]
+
+
+def ring_bytes(graph: Graph, context: Context) -> int:
+    """Bytes of all ring buffers :func:`build_plan` would allocate, without allocating them."""
+    return sum(ring_nbytes(bp.depth, bp.windowed, shape, graph.port(ref).dtype)
+               for ref, bp, shape in _planned_rings(graph, context))
+
+
 def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]) -> Plan:
     """Allocate buffers, state and constants.  ``records`` maps a name to what to record:
     an output name of the graph or a probe ``node.port``."""
-    depths = buffer_depths(graph, context)
     buffers: list[PortBuffer] = []
     by_ref: dict[PortRef, PortBuffer] = {}
-    planned = [(ref, bp, bind_shape(graph, ref, context.height, context.width))
-               for ref, bp in depths.items()]
+    planned = _planned_rings(graph, context)
     total = sum(ring_nbytes(bp.depth, bp.windowed, shape, graph.port(ref).dtype)
                 for ref, bp, shape in planned)
     check_memory(total, lambda need, limit: (

@@ -17,8 +17,9 @@ class Result:
     ``alarm_frame`` is the first frame where the output with the ``alarm`` role
     is true (by default the output named ``alarm``; see :data:`loomgraph.schema.ROLES`),
     or None.  ``roles`` maps each role the graph declares to its output name.
-    ``interrupted``: the run stopped early at a Ctrl-C (``stop_on_interrupt``);
-    ``parallel``: the compiled loop used several cores.
+    ``interrupted``: the run stopped early at a Ctrl-C (``stop_on_interrupt``), so
+    ``frames`` counts the frames done; ``frames_expected``: the number of frames the input
+    announced (None when it did not); ``parallel``: the compiled loop used several cores.
     """
 
     graph: str
@@ -34,6 +35,7 @@ class Result:
     roles: dict[str, str] = field(default_factory=dict)
     interrupted: bool = False
     parallel: bool = False
+    frames_expected: int | None = None
 
     def scalar_outputs(self) -> dict[str, np.ndarray]:
         """The outputs with one number per frame (scalar and flag ports)."""

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping
 import numpy as np
 
 from . import compiler, interpreter, media
+from .budget import RunBudget, out_of_memory
 from .errors import InputError, ParameterError
 from .plan import build_plan
 from .result import Result
@@ -135,14 +136,7 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
         raise ParameterError(f"fps must be a positive number (got {fps})")
     source = source or getattr(frames, "name", None) or "array"
     size = tuple(size) if size else graph.size
-    stream = _block_stream(graph, frames, size, source, max(1, int(chunk)))
-    first = next(stream, None)
-    if first is None:
-        raise InputError(f"{source}: contains no frames")
-    if size is None:  # a native-size graph: bind to the first frame's size
-        size = first.shape[1:3]
-    stream = itertools.chain([first], stream)
-    context = graph.context(fps=fps, size=size)
+    chunk = max(1, int(chunk))
     if total is None:
         total = getattr(frames, "n_frames", None)
         if total is None and isinstance(frames, np.ndarray):
@@ -150,18 +144,77 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
     array = frames if isinstance(frames, np.ndarray) else getattr(frames, "array", None)
     exact = len(array) if isinstance(array, np.ndarray) else None   # a length to rely on
 
+    probes, records = _records(graph, probes)
+    try:
+        # the memory a run will hold is checked before any frame is read, at the size the
+        # graph is bound to (for a native-size graph, the input's when known without reading)
+        raw_shape = _raw_frame_shape(frames)
+        bound = size or (raw_shape[:2] if raw_shape else None)
+        budget = None
+        if bound is not None:
+            budget = _budget(graph, fps, bound, records, chunk, raw_shape, exact or total)
+            budget.check(exact or total, exact=bool(exact))
+        stream = _block_stream(graph, frames, size, source, chunk)
+        first = next(stream, None)
+        if first is None:
+            raise InputError(f"{source}: contains no frames")
+        if size is None:  # a native-size graph: bind to the first frame's size
+            size = first.shape[1:3]
+        if budget is None or tuple(bound) != tuple(size):
+            budget = _budget(graph, fps, size, records, chunk, raw_shape, exact or total)
+            budget.check(exact or total, exact=bool(exact))
+        stream = itertools.chain([first], stream)
+        context = graph.context(fps=fps, size=size)
+        key = (float(fps), tuple(size), tuple(records.items()), mode, bool(fuse), parallel, chunk)
+        plan, executor = _acquire(graph, key, context, records, mode, fuse, parallel, len(first))
+        try:
+            return _run(graph, plan, executor, stream, records, probes, fps, source, total, exact,
+                        progress, on_chunk, stop_on_interrupt, budget)
+        finally:
+            _release(graph, key, plan, executor)
+    except MemoryError as exc:      # the last resort: an allocation the budget did not foresee
+        raise out_of_memory(source, exc) from None
+
+
+def _records(graph: Graph, probes: Iterable[str]) -> tuple[list[str], dict[str, Any]]:
+    """The probes to record (the graph's and ``probes``) and every record: name → what."""
     probes = list(dict.fromkeys(list(graph.probes) + list(probes)))
     records: dict[str, Any] = {f"out:{k}": ref for k, ref in graph.outputs.items()}
     for name in probes:
         graph.resolve_probe(name)
         records[f"probe:{name}"] = name
-    key = (float(fps), tuple(size), tuple(records.items()), mode, bool(fuse), parallel, chunk)
-    plan, executor = _acquire(graph, key, context, records, mode, fuse, parallel, len(first))
-    try:
-        return _run(graph, plan, executor, stream, records, probes, fps, source, total, exact,
-                    progress, on_chunk, stop_on_interrupt)
-    finally:
-        _release(graph, key, plan, executor)
+    return probes, records
+
+
+def check_memory(graph: Graph, size: tuple[int, int], fps: float | None = None, *,
+                 probes: Iterable[str] = (), chunk: int = 256) -> None:
+    """Raise ResourceError if running ``graph`` at ``size`` would pass the memory limit even
+    before any output is kept (ring buffers and input blocks): for the command line to
+    call before it opens (or renders) the input.  :func:`run` checks again, with the
+    input's length."""
+    _, records = _records(graph, probes)
+    _budget(graph, fps or graph.fps, size, records, max(1, int(chunk)), None, None).check(
+        None, exact=False)
+
+
+def _raw_frame_shape(frames) -> tuple[int, ...] | None:
+    """One raw frame's shape, when the input tells it without a frame being read."""
+    array = frames if isinstance(frames, np.ndarray) else getattr(frames, "array", None)
+    if isinstance(array, np.ndarray) and array.ndim in (3, 4):
+        return tuple(int(s) for s in array.shape[1:])
+    shape = getattr(frames, "frame_shape", None)
+    return tuple(shape) if shape else None
+
+
+def _budget(graph: Graph, fps: float, size, records, chunk: int, raw_shape,
+            frames: int | None) -> RunBudget:
+    """The memory budget of running ``graph`` at ``size`` (see :mod:`loomgraph.budget`);
+    a block holds at most ``frames`` frames, when that is known."""
+    channels = 3 if [p.kind for p in graph.inputs.values()] == ["rgb"] else 1
+    frame_bytes = int(size[0]) * int(size[1]) * channels * 4
+    block = _block_frames(min(chunk, frames) if frames else chunk, frame_bytes)
+    return RunBudget.for_run(graph, graph.context(fps=fps, size=size), records,
+                             block_frames=block, channels=channels, input_shape=raw_shape)
 
 
 # Bound plans and their executors are kept per graph object for the next run on the same
@@ -209,7 +262,7 @@ def _release(graph: Graph, key, plan, executor) -> None:
 
 
 def _run(graph, plan, executor, stream, records, probes, fps, source, total, exact, progress,
-         on_chunk, stop_on_interrupt) -> Result:
+         on_chunk, stop_on_interrupt, budget: RunBudget) -> Result:
 
     bar = None
     if progress:
@@ -232,6 +285,8 @@ def _run(graph, plan, executor, stream, records, probes, fps, source, total, exa
                     for name, values in whole.items():
                         pieces[name].append(values[:t0])
                     whole = None
+                if whole is None:
+                    budget.check_growth(t0 + n)   # before this block's records are made
                 if whole is not None:
                     out = executor([block], t0, {k: v[t0:t0 + n] for k, v in whole.items()})
                 else:
@@ -254,7 +309,8 @@ def _run(graph, plan, executor, stream, records, probes, fps, source, total, exa
         raise InputError(f"{source}: contains no frames")
 
     def collect(name):
-        values = whole[name][:t0] if whole is not None else np.concatenate(pieces[name])
+        # the chunks of a record are dropped as soon as they are joined (RunBudget.records)
+        values = whole[name][:t0] if whole is not None else np.concatenate(pieces.pop(name))
         port_shape = values.shape[1:]
         return values.reshape(len(values)) if port_shape == (1,) else values
 
@@ -268,7 +324,7 @@ def _run(graph, plan, executor, stream, records, probes, fps, source, total, exa
     return Result(graph=graph.name, fps=float(fps), frames=t0, outputs=outputs,
                   probes=probe_values, alarm_frame=alarm_frame, source=source,
                   params=_node_params(graph), thresholds=_thresholds(graph), elapsed_s=elapsed,
-                  roles=dict(graph.roles), interrupted=interrupted,
+                  roles=dict(graph.roles), interrupted=interrupted, frames_expected=total,
                   parallel=bool(getattr(executor, "parallel", False)))
 
 

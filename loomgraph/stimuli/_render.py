@@ -10,6 +10,7 @@ anti-aliasing).  Overlapping disks are merged at the sub-pixel level, so their u
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -17,6 +18,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from ..rings import ResourceError, memory_limit
 from ._params import DiskSceneParams, StimulusProblem
 from ._textures import cover, load_texture, resize, square
 
@@ -100,6 +102,12 @@ def allocate(n_frames: int, height: int, width: int) -> np.ndarray:
     if n_frames < 1:
         raise StimulusProblem("the stimulus would have no frames")
     size = n_frames * height * width * 4
+    limit = memory_limit()
+    if size > limit:
+        raise ResourceError(f"stimulus: {n_frames} frames of {height}x{width} px would need "
+                            f"{size / 2**20:.1f} MiB, over the limit of {limit / 2**20:.1f} MiB; "
+                            f"use a smaller --size, a shorter stimulus, or raise "
+                            f"LOOMGRAPH_MEMORY_LIMIT (bytes)")
     if size > MAX_BYTES:
         raise StimulusProblem(f"{n_frames} frames of {height} x {width} px would need "
                               f"{size / 2**30:.1f} GiB (limit {MAX_BYTES // 2**30} GiB); "
@@ -112,17 +120,23 @@ class DiskPainter:
 
     def __init__(self, height: int, width: int, params: DiskSceneParams):
         self.height, self.width = height, width
+        self.params = params
         self.ss = params.supersample
-        if params.background_texture is not None:
-            self.background = cover(load_texture(params.background_texture), height, width)
-        else:
-            self.background = np.full((height, width), params.background_lum, np.float32)
         self.object_lum = np.float32(params.object_lum)
         self.texture = (None if params.object_texture is None
                         else square(load_texture(params.object_texture)))
         self._texture_cache: dict[int, np.ndarray] = {}
         # sub-pixel sample offsets inside a pixel, e.g. -0.375, -0.125, 0.125, 0.375 for 4
         self._offsets = (np.arange(self.ss) + 0.5) / self.ss - 0.5
+
+    @functools.cached_property
+    def background(self) -> np.ndarray:
+        """The static background (H, W), made when first painted: after :func:`allocate` has
+        checked the stack fits in memory."""
+        params = self.params
+        if params.background_texture is not None:
+            return cover(load_texture(params.background_texture), self.height, self.width)
+        return np.full((self.height, self.width), params.background_lum, np.float32)
 
     def render(self, frames_of_disks: Sequence[Sequence[Disk]]) -> np.ndarray:
         """A (T, H, W) float32 stack, one frame per list of disks."""
