@@ -177,10 +177,7 @@ def video_fps(path: str | os.PathLike) -> float | None:
         raise InputError(f"{p}: no such file or folder; check the path")
     _check_regular(p)
     _check_readable(p)
-    with warnings.catch_warnings():      # open_source warns about a guessed rate once
-        warnings.simplefilter("ignore")
-        fps, _, _ = _probe_video(p)
-    return fps
+    return _probe_video(p)[0]
 
 
 def _check_regular(path: Path) -> None:
@@ -212,11 +209,12 @@ def _check_readable(path: Path) -> None:
 # --------------------------------------------------------------------------- video
 
 
-def _probe_video(path: Path) -> tuple[float | None, int | None, tuple[int, int, int] | None]:
-    """Open a video once to check it decodes and read its rate, frame count and frame shape.
+def _probe_video(path: Path):
+    """Open a video once to check it decodes: (rate, frame count, frame shape, guess).
 
-    A file with no header (no duration: the tail of a cut file, a raw elementary stream) gets
-    a rate FFmpeg guesses (25 fps) and no frame count: that is said in a warning."""
+    ``guess`` says what had to be guessed, or is None: a file with no header (no duration:
+    the tail of a cut file, a raw elementary stream) gets the rate FFmpeg guesses (25 fps)
+    and no frame count; a container may record no rate."""
     import av
 
     try:
@@ -229,21 +227,29 @@ def _probe_video(path: Path) -> tuple[float | None, int | None, tuple[int, int, 
             rate = average or stream.guessed_rate
             fps = float(rate) if rate else None
             n_frames = int(stream.frames) if stream.frames else None
-            shape = (int(stream.height), int(stream.width), 3) if stream.width and \
-                stream.height else None
+            shape = _stream_shape(stream)
     except av.FFmpegError as exc:
         raise InputError(f"{path}: not a decodable video ({_av_reason(exc)}); the file may be "
                          f"truncated or corrupt, re-encode or re-download it") from None
-    guessed = f"the frame rate ({fps:g} fps) is guessed" if fps else "no frame rate is known"
+    guess = None
+    rate = f"the frame rate ({fps:g} fps) was guessed" if fps else "no frame rate is known"
     if headerless:
-        warnings.warn(f"{path}: the file has no header (it may be the tail of a cut file or a raw "
-                      f"stream): {guessed} and the frame count is unknown; give --fps, or "
-                      f"re-encode the video into a container", stacklevel=3)
+        guess = (f"the file has no header (it may be the tail of a cut file or a raw stream): "
+                 f"{rate} and the frame count is unknown; give --fps, or re-encode the video "
+                 f"into a container")
     elif not average:
-        warnings.warn(f"{path}: the container records no frame rate: {guessed}; give --fps",
-                      stacklevel=3)
-    return fps, n_frames, shape
+        guess = f"the container records no frame rate: {rate}; give --fps"
+    return fps, n_frames, shape, guess
 
+
+
+def _stream_shape(stream) -> tuple[int, int, int] | None:
+    """(H, W, 3) of a video stream's frames, or None when the stream does not say."""
+    try:
+        height, width = int(stream.height), int(stream.width)
+    except (AttributeError, TypeError, ValueError):   # no codec context (a cut file)
+        return None
+    return (height, width, 3) if height > 0 and width > 0 else None
 
 
 def _av_reason(exc: Exception) -> str:
@@ -253,7 +259,7 @@ def _av_reason(exc: Exception) -> str:
 
 
 def _video_source(path: Path) -> FrameSource:
-    fps, n_frames, shape = _probe_video(path)
+    fps, n_frames, shape, guess = _probe_video(path)
 
     def frames() -> Iterator[np.ndarray]:
         import av
@@ -269,6 +275,8 @@ def _video_source(path: Path) -> FrameSource:
         except av.FFmpegError as exc:
             raise InputError(f"{path}: decoding failed at frame {index} ({_av_reason(exc)}); the "
                              f"file may be truncated or corrupt, re-encode or re-download it") from None
+        if guess and index:       # said once the frames decoded (an undecodable file: one error)
+            warnings.warn(f"{path}: {guess}", stacklevel=2)
         if n_frames and index < n_frames:
             # a file cut short after its index (e.g. an interrupted download of a "faststart"
             # MP4) decodes cleanly up to the cut: run on those frames, but say so

@@ -72,6 +72,9 @@ class RunFolder:
             self._abandon()
             raise LoomgraphError(f"{self.out}: cannot write ({exc.strerror or exc}); choose an "
                                  f"output folder you can write to") from None
+        except BaseException:        # Ctrl-C before the with block starts
+            self._abandon()
+            raise
         return self
 
     def __exit__(self, kind, exc, tb) -> bool:

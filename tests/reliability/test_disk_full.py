@@ -86,7 +86,8 @@ def test_run_out_on_a_full_disk(small_disk, capfd):
     assert "No space left on device" in line
     assert (out / "result.json").read_bytes() and \
         digest(out)["result.json"] == before["result.json"]     # the old result survives whole
-    assert not no_temp_files(out)
+    assert digest(out) == before        # and beside it only its own files (issue 13: no mixing)
+    assert not no_temp_files(out) and not list(out.glob(".loomgraph-run.*"))
     small_disk.free()
     assert main(args + ["--probe", "on_off.on", "--probe", "denoise_on.d"]) == 0
     assert "probes.npz" in (out / "result.json").read_text()

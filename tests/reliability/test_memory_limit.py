@@ -1,0 +1,174 @@
+"""The memory limit holds before the memory is spent (issue 13, items 4 and 8).
+
+Every allocation that grows with the frame size — ring buffers, the blocks of converted
+input frames, the outputs and probes kept for every frame, a rendered stimulus — is added
+up before the first frame is read.  Too much is one ResourceError line (exit 2), and the
+process never grows past its start-up size plus the limit.  The RSS of each `loomgraph run`
+is measured with os.wait4 (that child's own peak, in KiB).
+"""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import loomgraph
+from loomgraph.cli import main
+from loomgraph.rings import ResourceError
+
+from ..conftest import REPO
+
+START_UP_KIB = 400 * 1024     # python, numpy, numba, OpenCV and a compiled loop: ~150-250 MiB
+
+
+def run_cli(args, limit=None, timeout=240):
+    """Run `loomgraph ARGS`; return (exit status, stderr, that process's peak RSS in KiB)."""
+    import threading
+    env = dict(os.environ)
+    if limit is not None:
+        env["LOOMGRAPH_MEMORY_LIMIT"] = str(limit)
+    with open(os.devnull, "w") as devnull, \
+            subprocess.Popen([sys.executable, "-m", "loomgraph", *args], cwd=REPO, env=env,
+                             stdout=devnull, stderr=subprocess.PIPE, text=True) as proc:
+        timer = threading.Timer(timeout, proc.kill)     # a hang fails, it does not block
+        timer.start()
+        err = proc.stderr.read()
+        _, status, usage = os.wait4(proc.pid, 0)
+        timer.cancel()
+        proc.returncode = os.waitstatus_to_exitcode(status)
+    return proc.returncode, err, usage.ru_maxrss
+
+
+def one_resource_line(err: str) -> str:
+    lines = [line for line in err.strip().splitlines() if line]
+    assert len(lines) == 1 and lines[0].startswith("loomgraph: error:"), err
+    assert "Traceback" not in err
+    return lines[0]
+
+
+@pytest.fixture(scope="module")
+def small_npy(tmp_path_factory):
+    path = tmp_path_factory.mktemp("memory") / "small.npy"
+    np.save(path, np.random.default_rng(0).integers(0, 255, (10, 8, 8)).astype(np.uint8))
+    return path
+
+
+@pytest.fixture(scope="module")
+def small_inputs(tmp_path_factory, small_npy):
+    """The same ten 8x8 frames as an array, an .mp4 video and an image folder."""
+    import av
+    import cv2
+    root = tmp_path_factory.mktemp("inputs")
+    frames = np.load(small_npy)
+    video = root / "small.mp4"
+    with av.open(str(video), "w") as container:
+        stream = container.add_stream("mpeg4", rate=30)
+        stream.width, stream.height, stream.pix_fmt = 16, 16, "yuv420p"
+        for frame in frames:
+            rgb = np.repeat(cv2.resize(frame, (16, 16))[:, :, None], 3, axis=2)
+            for packet in stream.encode(av.VideoFrame.from_ndarray(rgb, format="rgb24")):
+                container.mux(packet)
+        for packet in stream.encode():
+            container.mux(packet)
+    folder = root / "images"
+    folder.mkdir()
+    for i, frame in enumerate(frames):
+        cv2.imwrite(str(folder / f"f{i:03d}.png"), frame)
+    return {"npy": small_npy, "video": video, "folder": folder}
+
+
+def test_a_huge_size_on_a_tiny_array_is_one_line_not_a_numpy_traceback(small_npy, tmp_path):
+    # item 4: 65536x65536 raised numpy's _ArrayMemoryError in media._convert_block
+    code, err, rss = run_cli(["run", "tpm", str(small_npy), "--size", "65536x65536", "--quiet",
+                              "--out", str(tmp_path / "out")])
+    line = one_resource_line(err)
+    assert code == 2
+    assert "65536x65536" in line and "MiB" in line and "over the limit of 4096.0 MiB" in line
+    assert "--size" in line and "LOOMGRAPH_MEMORY_LIMIT" in line
+    assert rss < START_UP_KIB
+    assert not (tmp_path / "out" / "result.json").exists()
+
+
+@pytest.mark.parametrize("kind", ["npy", "video", "folder"])
+@pytest.mark.parametrize("size", ["30000x30000", "46341x46341"])
+def test_the_limit_holds_before_frames_are_resized(small_inputs, tmp_path, kind, size):
+    # item 8: 30000x30000 reached 10.7 GB (arrays) and 3 GB (video, image folder) before the
+    # ring-buffer check; 46341x46341 was OOM-killed at 24 GB
+    code, err, rss = run_cli(["run", "tpm", str(small_inputs[kind]), "--size", size,
+                              "--quiet", "--out", str(tmp_path / "out")])
+    line = one_resource_line(err)
+    assert code == 2 and "ring buffers need" in line and size in line
+    assert rss < START_UP_KIB, f"peak RSS {rss / 1024:.0f} MiB"
+
+
+def test_a_stimulus_is_not_rendered_past_the_limit(tmp_path):
+    code, err, rss = run_cli(["run", "tpm", "stimulus:looming", "--size", "16000x16000",
+                              "--quiet", "--out", str(tmp_path / "out")])
+    assert code == 2 and "over the limit" in one_resource_line(err)
+    assert rss < START_UP_KIB
+    # a graph whose buffers fit but whose stimulus does not: checked when it is rendered
+    code, err, rss = run_cli(["run", "tpm", "stimulus:looming:approach_time=100", "--size",
+                              "300x300", "--quiet", "--out", str(tmp_path / "out")], limit=50e6)
+    line = one_resource_line(err)
+    assert code == 2 and "stimulus" in line and "3005 frames of 300x300" in line
+    assert rss < START_UP_KIB
+
+
+@pytest.fixture(scope="module")
+def long_npy(tmp_path_factory):
+    """1,500 frames of 30x30: small on disk, 540 MB of probes at 300x300."""
+    path = tmp_path_factory.mktemp("long") / "long.npy"
+    np.save(path, np.random.default_rng(1).integers(0, 255, (1500, 30, 30)).astype(np.uint8))
+    return path
+
+
+def test_probes_count_against_the_limit_before_the_run(long_npy, tmp_path):
+    # item 8: `--probe on_off.on` at 300x300 reached 1.8 GB with a limit of 50 MB: every
+    # probed frame is kept for the result (and was copied once more to build probes.npz)
+    args = ["run", "tpm", str(long_npy), "--size", "300x300", "--quiet", "--no-plot",
+            "--out", str(tmp_path / "out")]
+    code, err, rss = run_cli(args + ["--probe", "on_off.on"], limit=50e6)
+    line = one_resource_line(err)
+    assert code == 2 and "outputs and probes of 1500 frames" in line and "--probe" in line
+    assert rss < START_UP_KIB
+    # without the probe the same run fits and completes
+    code, err, _ = run_cli(args, limit=50e6)
+    assert code == 0, err
+
+
+def test_an_input_of_unknown_length_stops_before_its_records_pass_the_limit(monkeypatch):
+    monkeypatch.setenv("LOOMGRAPH_MEMORY_LIMIT", str(20 * 2**20))
+    graph = loomgraph.load("graphs/tpm.yaml")
+    pulled = []
+
+    def frames():                 # a generator: the run cannot know how many frames come
+        while True:
+            pulled.append(1)
+            yield np.zeros((96, 128), np.float32)
+
+    with pytest.raises(ResourceError, match=r"after \d+ frames the outputs and probes"):
+        graph.run(frames(), fps=30, probes=["on_off.on", "denoise_on.d"], chunk=16)
+    per_frame = 2 * 96 * 128 * 4 * 2        # two probes, and the copy made when joining
+    assert len(pulled) * per_frame < 20 * 2**20 + 16 * per_frame
+
+
+def test_a_memory_error_anyway_is_the_same_one_line(small_npy, tmp_path, capfd, monkeypatch):
+    from loomgraph import preprocess
+
+    def no_memory(*args, **kwargs):
+        raise MemoryError("Unable to allocate 3.35 GiB for an array")
+    monkeypatch.setattr(preprocess, "_convert_frame", no_memory)
+    capfd.readouterr()
+    code = main(["run", "tpm", str(small_npy), "--size", "24x32", "--quiet",   # resized
+                 "--out", str(tmp_path / "out")])
+    line = one_resource_line(capfd.readouterr().err)
+    assert code == 2 and "out of memory" in line and "LOOMGRAPH_MEMORY_LIMIT" in line
+
+
+def test_runs_that_fit_are_not_refused(small_npy, tmp_path, capfd, monkeypatch):
+    monkeypatch.setenv("LOOMGRAPH_MEMORY_LIMIT", str(30 * 2**20))
+    assert main(["run", "tpm", str(small_npy), "--size", "96x128", "--quiet", "--no-plot",
+                 "--probe", "on_off.on", "--out", str(tmp_path / "out")]) == 0
+    assert (tmp_path / "out" / "probes.npz").exists()
