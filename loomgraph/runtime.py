@@ -20,6 +20,7 @@ from . import compiler, interpreter, media
 from .budget import RunBudget, out_of_memory
 from .errors import InputError, ParameterError
 from .plan import build_plan
+from .rings import memory_limit
 from .result import Result
 
 if TYPE_CHECKING:
@@ -64,11 +65,14 @@ def _block_stream(graph: Graph, frames, size, source_name: str, chunk: int):
 
 
 def _block_frames(chunk: int, frame_bytes: int) -> int:
-    """Frames per block: up to BLOCK_BYTES, but MIN_BLOCK (or, for frames so large that
-    MIN_BLOCK of them pass 4 · BLOCK_BYTES, two) when ``chunk`` allows."""
+    """Frames per block: up to BLOCK_BYTES (or an eighth of a memory limit set lower), but
+    MIN_BLOCK (or, for frames so large that MIN_BLOCK of them pass 4 · that, two; one under
+    a tight limit) when ``chunk`` allows."""
     frame_bytes = max(1, int(frame_bytes))
-    least = MIN_BLOCK if MIN_BLOCK * frame_bytes <= 4 * BLOCK_BYTES else 2
-    return max(1, min(chunk, max(least, BLOCK_BYTES // frame_bytes)))
+    cap = min(BLOCK_BYTES, memory_limit() // 8)
+    least = MIN_BLOCK if MIN_BLOCK * frame_bytes <= 4 * cap else \
+        2 if 2 * frame_bytes <= 4 * cap or cap == BLOCK_BYTES else 1
+    return max(1, min(chunk, max(least, cap // frame_bytes)))
 
 
 def _stacked(stream, chunk: int):
@@ -189,11 +193,11 @@ def _records(graph: Graph, probes: Iterable[str]) -> tuple[list[str], dict[str, 
 def check_memory(graph: Graph, size: tuple[int, int], fps: float | None = None, *,
                  probes: Iterable[str] = (), chunk: int = 256) -> None:
     """Raise ResourceError if running ``graph`` at ``size`` would pass the memory limit even
-    before any output is kept (ring buffers and input blocks): for the command line to
-    call before it opens (or renders) the input.  :func:`run` checks again, with the
-    input's length."""
+    with the least it can hold (its ring buffers and a one-frame block, no outputs kept):
+    for the command line to call before it opens (or renders) the input.  :func:`run`
+    checks again, with the input's length."""
     _, records = _records(graph, probes)
-    _budget(graph, fps or graph.fps, size, records, max(1, int(chunk)), None, None).check(
+    _budget(graph, fps or graph.fps, size, records, max(1, int(chunk)), None, 1).check(
         None, exact=False)
 
 

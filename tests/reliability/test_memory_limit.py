@@ -150,8 +150,8 @@ def test_an_input_of_unknown_length_stops_before_its_records_pass_the_limit(monk
 
     with pytest.raises(ResourceError, match=r"after \d+ frames the outputs and probes"):
         graph.run(frames(), fps=30, probes=["on_off.on", "denoise_on.d"], chunk=16)
-    per_frame = 2 * 96 * 128 * 4 * 2        # two probes, and the copy made when joining
-    assert len(pulled) * per_frame < 20 * 2**20 + 16 * per_frame
+    kept = len(pulled) * 2 * 96 * 128 * 4    # the two probes of every frame read
+    assert 2**20 < kept < 20 * 2**20         # it ran a while, and stopped within the limit
 
 
 def test_a_memory_error_anyway_is_the_same_one_line(small_npy, tmp_path, capfd, monkeypatch):

@@ -96,7 +96,8 @@ def test_a_run_stopped_while_writing_leaves_the_earlier_run_whole(finished_run, 
     _, err = proc.communicate(timeout=120)
     if proc.returncode == 0:
         pytest.skip("the run finished writing before the signal arrived")   # too fast to test
-    assert proc.returncode in (130, -signal.SIGKILL), err
+    # 130: loomgraph's Ctrl-C exit; -SIGINT: a second Ctrl-C during the interpreter's exit
+    assert proc.returncode in (130, -signal.SIGINT, -signal.SIGKILL), err
     assert "Traceback" not in err
     if leftovers(out):       # kill -9 leaves its staging folder (with a 20 MB probes file)
         assert signals == [signal.SIGKILL]
