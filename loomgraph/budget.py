@@ -19,7 +19,9 @@ an input of unknown length, :meth:`RunBudget.check_growth` is asked before each 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+import weakref
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -33,6 +35,7 @@ if TYPE_CHECKING:
     from .layer import Context
 
 MiB = 2**20
+_BUDGETS: dict[int, dict] = {}     # id(graph) -> {key: budget}, dropped with the graph
 HOW_TO_FIX = "use a smaller --size, fewer --probe, or raise LOOMGRAPH_MEMORY_LIMIT (bytes)"
 
 
@@ -54,20 +57,33 @@ class RunBudget:
         """The budget of running ``graph`` at ``context``'s size, recording ``records``
         (name → output PortRef or probe ``node.port``), ``block_frames`` input frames at a
         time; ``input_shape`` is one raw frame's shape when known."""
+        key = (context.fps, context.height, context.width, tuple(records.items()),
+               block_frames, channels, input_shape)
+        known = _BUDGETS.get(id(graph))
+        if known is None:
+            known = _BUDGETS[id(graph)] = {}
+            weakref.finalize(graph, _BUDGETS.pop, id(graph), None)
+        if key not in known:        # a graph run many times on short clips: worked out once
+            known[key] = cls._work_out(graph, context, records, block_frames, channels,
+                                       input_shape)
+        return replace(known[key], limit=memory_limit())
+
+    @classmethod
+    def _work_out(cls, graph, context, records, block_frames, channels, input_shape):
         from .plan import ring_bytes
 
         h, w = context.height, context.width
         frame = h * w * channels * 4
-        raw = int(np.prod(input_shape)) * 4 if input_shape else frame
+        raw = math.prod(input_shape) * 4 if input_shape else frame
         sizes = []
         for what in records.values():
             ref = what if isinstance(what, PortRef) else graph.resolve_probe(what)[0]
             shape = bind_shape(graph, ref, h, w)
-            sizes.append(int(np.prod(shape)) * np.dtype(graph.port(ref).dtype).itemsize)
+            sizes.append(math.prod(shape) * np.dtype(graph.port(ref).dtype).itemsize)
         return cls(where=str(graph.file or graph.name), size=(h, w),
                    rings=ring_bytes(graph, context),
                    blocks=block_frames * frame + frame + 2 * raw,
-                   per_frame=sum(sizes), largest=max(sizes, default=0), limit=memory_limit())
+                   per_frame=sum(sizes), largest=max(sizes, default=0), limit=0)
 
     def records(self, frames: int, exact: bool) -> int:
         """Bytes of the outputs and probes of ``frames`` frames."""

@@ -13,6 +13,7 @@ One rule each, used by the plan (:mod:`loomgraph.plan`), the pipelined loop
 
 from __future__ import annotations
 
+import math
 import os
 
 import numpy as np
@@ -33,7 +34,7 @@ def slot_count(depth: int, windowed: bool) -> int:
 
 def ring_nbytes(depth: int, windowed: bool, shape: tuple[int, ...], dtype) -> int:
     """Bytes of one ring: its slots times one value of ``shape`` and ``dtype``."""
-    return slot_count(depth, windowed) * int(np.prod(shape)) * np.dtype(dtype).itemsize
+    return slot_count(depth, windowed) * math.prod(shape) * np.dtype(dtype).itemsize
 
 
 def memory_limit() -> int:
