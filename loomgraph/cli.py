@@ -248,6 +248,11 @@ def main(argv: list[str] | None = None) -> int:
     except LoomgraphError as exc:
         print(f"loomgraph: error: {exc}", file=sys.stderr)
         return exc.exit_code
+    except MemoryError as exc:       # the last resort; runs check their memory up front
+        from .budget import out_of_memory
+        error = out_of_memory(f"loomgraph {args.command}", exc)
+        print(f"loomgraph: error: {error}", file=sys.stderr)
+        return error.exit_code
     except KeyboardInterrupt:
         print("loomgraph: interrupted", file=sys.stderr)
         return 130

@@ -28,7 +28,6 @@ commit holds an exclusive ``flock`` on the folder); the last one wins.
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import json
 import os
 import re
@@ -42,6 +41,11 @@ from pathlib import Path
 
 from loomgraph.errors import LoomgraphError
 from loomgraph.output import _fsync_folder
+
+try:
+    import fcntl
+except ImportError:          # not POSIX: commits are not serialised between processes
+    fcntl = None
 
 STAGING_PREFIX = ".loomgraph-run."
 JOURNAL = "commit.json"
@@ -212,8 +216,10 @@ def _age(path: Path) -> float:
 def _locked(folder: Path):
     """An exclusive flock on the folder itself (no lock file is left behind)."""
     try:
-        fd = os.open(folder, os.O_RDONLY)
+        fd = os.open(folder, os.O_RDONLY) if fcntl is not None else None
     except OSError:
+        fd = None
+    if fd is None:
         yield
         return
     try:

@@ -112,7 +112,11 @@ def allocate(n_frames: int, height: int, width: int) -> np.ndarray:
         raise StimulusProblem(f"{n_frames} frames of {height} x {width} px would need "
                               f"{size / 2**30:.1f} GiB (limit {MAX_BYTES // 2**30} GiB); "
                               "shorten the stimulus or reduce the size")
-    return np.zeros((n_frames, height, width), dtype=np.float32)
+    try:
+        return np.zeros((n_frames, height, width), dtype=np.float32)
+    except MemoryError as exc:
+        from ..budget import out_of_memory
+        raise out_of_memory("stimulus", exc) from None
 
 
 class DiskPainter:
