@@ -13,6 +13,8 @@ generated module uses is made by :class:`Names`, in one place:
 ``x{n}``       graph input ``n`` (the chunk's frames); ``r{n}`` record ``n``
 ``a{c}_{j}``   argument ``j`` of call ``c`` when it is an array or a constant
 ``p{c}``       the row form's ``part`` scratch of call ``c``
+``v{i}``       the slot of one-slot buffer ``i`` (in a loop of segments)
+``S{j}``       segment ``j`` of a long schedule (:mod:`loomgraph.segments`)
 =============  ===============================================================
 
 Generated code is written here by hand because no library turns a dataflow
@@ -21,8 +23,8 @@ schedule into one compiled loop; Numba compiles it.
 
 from __future__ import annotations
 
-from . import fusion
-from .parallel import assign_stages
+from . import fusion, segments
+from .parallel import assign_stages, step_calls
 from .plan import Plan, bind_arg
 
 
@@ -69,11 +71,21 @@ class Names:
     def part(ci: int) -> str:
         return f"p{ci}"
 
+    @staticmethod
+    def view(index: int) -> str:
+        return f"v{index}"
 
-def functions(plan: Plan) -> dict[str, object]:
-    """Every compiled function the generated module calls, by its global name."""
+    @staticmethod
+    def segment(j: int) -> str:
+        return f"S{j}"
+
+
+def functions(plan: Plan, calls=None) -> dict[str, object]:
+    """Every compiled function the generated module calls, by its global name
+    (of the calls numbered ``calls`` only, when given)."""
     found = {}
-    for ci, call in enumerate(plan.calls):
+    for ci in range(len(plan.calls)) if calls is None else calls:
+        call = plan.calls[ci]
         found[Names.kernel(ci)] = call.kernel
         for k, rp in enumerate(call.rows):
             found[Names.row_pass(ci, k)] = rp.kernel
@@ -93,11 +105,18 @@ class LoopSource:
     ``alias_inputs``: a one-slot graph input is the chunk's frame itself (False
     for uint8 chunks, which are converted as they are copied in).  After
     construction, ``arg_names``/``arg_values`` are the extra arguments and
-    ``part_names`` those of them that are row-form scratch arrays."""
+    ``part_names`` those of them that are row-form scratch arrays.
+
+    ``segment_calls``: the most calls in one generated function; a longer
+    serial or bands loop is built as segments (:mod:`loomgraph.segments`),
+    which ``build`` puts in ``segments`` (and ``buffer_indices`` lists the
+    buffers the loop takes, in order)."""
 
     def __init__(self, plan: Plan, steps, kind: str = "serial", stages=None, workers: int = 1,
-                 alias_inputs: bool = True):
+                 alias_inputs: bool = True, segment_calls: int = segments.SEGMENT_CALLS):
         self.plan = plan
+        self.segment_calls = segment_calls
+        self.segments: list[segments.Segment] = []
         self.steps = steps
         self.kind = kind
         self.workers = workers
@@ -108,6 +127,11 @@ class LoopSource:
         self.part_names: set[str] = set()
         self.call_args: list[list[str]] = []
         self.slots: set[tuple[int, int]] = set()     # (buffer, offset) of plain rings
+        # A long serial or bands loop is built as segments; those read a one-slot buffer
+        # through a view of its slot (an argument ``v{i}``), made once, not indexed per call.
+        self.parts = segments.split_steps(steps, segment_calls) \
+            if kind in ("serial", "bands") else [list(steps)]
+        self.views: dict[int, str] = {}
         # A one-slot buffer needs no copy in or out: a graph input's slot is the input
         # chunk's frame itself, and a recorded port's slot is its record of this frame.
         self.alias: dict[int, str] = {}
@@ -163,6 +187,10 @@ class LoopSource:
         if buf.index in self.alias:                   # one slot: offset 0, window ≤ 1
             name = self.alias[buf.index]
             return f"{name}[i]" if window is None else f"{name}[i:i + {window}]"
+        if len(self.parts) > 1 and not buf.ring and window is None:
+            if buf.index not in self.views:
+                self.views[buf.index] = self._extra(Names.view(buf.index), buf.data[0])
+            return self.views[buf.index]
         start = self.slot(buf, offset)
         if window is None:
             return f"{self.buf(buf.index)}[{start}]"
@@ -205,10 +233,15 @@ class LoopSource:
 
     def frame_lines(self, stage: int | None, indent: str) -> list[str]:
         """Input copy, the steps (of one stage) and the records of frame i."""
-        plan = self.plan
+        steps = [s for s, st in zip(self.steps, self.stages) if stage is None or st == stage]
+        return (self.input_lines(stage, indent) + self.step_lines(steps, indent) +
+                self.record_lines(stage, indent))
+
+    def input_lines(self, stage: int | None, indent: str) -> list[str]:
+        """Copy frame i of each graph input into its ring (unless it is read in place)."""
         lines = []
         if stage in (None, 0):
-            for i, b in enumerate(plan.inputs):
+            for i, b in enumerate(self.plan.inputs):
                 if b.index in self.alias:
                     continue
                 slot = f"{self.buf(b.index)}[{self.slot(b, 0)}]"
@@ -216,20 +249,61 @@ class LoopSource:
                     lines.append(f"{indent}copy_frame2({Names.input(i)}[i], {slot}, {self.mirror(b)})")
                 else:
                     lines.append(f"{indent}copy_frame({Names.input(i)}[i], {slot})")
-        for step, st in zip(self.steps, self.stages):
-            if stage is not None and st != stage:
-                continue
+        return lines
+
+    def step_lines(self, steps, indent: str) -> list[str]:
+        lines = []
+        for step in steps:
             if isinstance(step, fusion.Kernel):
                 lines += self.kernel_lines(step.call, indent)
             else:
                 lines += self.group_lines(step, indent)
-        for i, (name, (buf, delay)) in enumerate(plan.records.items()):
+        return lines
+
+    def record_lines(self, stage: int | None, indent: str) -> list[str]:
+        lines = []
+        for i, (name, (buf, delay)) in enumerate(self.plan.records.items()):
             if self.alias.get(buf.index) == Names.record(i):
                 continue                                  # written in place by its layer
             if stage is None or self.staging.of_buffer.get(buf.index, 0) == stage:
                 lines.append(f"{indent}copy_frame({self.index(buf, delay, None)}, "
                              f"{Names.record(i)}[i])  # {name}")
         return lines
+
+    def _build_segments(self) -> str:
+        """The sources of the segments of a long loop (:mod:`loomgraph.segments`), one
+        function each, into ``self.segments``; the first copies the inputs in, the last
+        copies the records out.  Returns their sources joined (for a cache key)."""
+        plan = self.plan
+        bodies = [self.step_lines(part, "    ") for part in self.parts]   # fills self.slots
+        bodies[0] = self.input_lines(None, "    ") + bodies[0]
+        bodies[-1] += self.record_lines(None, "    ")
+        buffers = {Names.buffer(b.index) for b in plan.buffers}
+        known = {"i", "t", "height", "nb"} | buffers | set(self.arg_names) | \
+            {Names.input(n) for n in range(len(plan.inputs))} | \
+            {Names.record(n) for n in range(len(plan.records))} | \
+            {Names.head(b.index) for b in plan.buffers if b.ring} | \
+            {Names.slot(b, d) for b, d in self.slots}
+        used = set()
+        for j, (part, body) in enumerate(zip(self.parts, bodies)):
+            params = segments.free_names(body, known)
+            used.update(params)
+            calls = sorted({ci for step in part for ci in step_calls(step)})
+            nodes = [plan.calls[ci].node for ci in calls]
+            header = self._header(calls, f"segment {j + 1} of {len(self.parts)}: "
+                                         f"{nodes[0]} … {nodes[-1]}")
+            source = "\n".join(header + ["", "", f"@njit({self._flags()})",
+                                         f"def run_segment({', '.join(params)}):"] + body) + "\n"
+            self.segments.append(segments.Segment(Names.segment(j), params, source,
+                                                  functions(plan, calls)))
+        self.buffer_indices = [b.index for b in plan.buffers if Names.buffer(b.index) in used]
+        self.loop_names = [Names.input(n) for n in range(len(plan.inputs))] + \
+            [Names.buffer(i) for i in self.buffer_indices] + self.arg_names + \
+            [Names.record(n) for n in range(len(plan.records))]
+        self.rings = [(Names.head(b.index), b.index, b.depth) for b in plan.buffers if b.ring]
+        self.ring_slots = [(Names.slot(bi, d), Names.head(bi), d, plan.buffers[bi].depth)
+                           for bi, d in sorted(self.slots)]
+        return "".join(seg.source for seg in self.segments)
 
     def head_lines(self, bufs, indent: str) -> list[str]:
         lines = []
@@ -267,12 +341,15 @@ class LoopSource:
         return self._text
 
     def _build(self) -> str:
+        if len(self.parts) > 1:
+            return self._build_segments()
         plan = self.plan
         inputs = [Names.input(i) for i in range(len(plan.inputs))]
         buffers = [Names.buffer(b.index) for b in plan.buffers]
         records = [Names.record(i) for i in range(len(plan.records))]
         signature = ", ".join(["n", "t0", "heads", "height", "nb"] + inputs + buffers +
                               self.arg_names + records)
+        self.buffer_indices = [b.index for b in plan.buffers]
         rings = [b for b in plan.buffers if b.ring]
         body = [f"def run_chunk({signature}):"]
         body += [f"    {Names.head(b.index)} = heads[{b.index}]" for b in rings]
@@ -310,18 +387,27 @@ class LoopSource:
             body += self.shift_lines(rings, back=True)
         body += [f"    heads[{b.index}] = {Names.head(b.index)}" for b in rings]
 
+        header = self._header(range(len(plan.calls)), f"loop: {self.kind}")
+        return "\n".join(header + ["", "", f"@njit({self._flags()})"] + body) + "\n"
+
+    def _flags(self) -> str:
+        return "cache=True, nogil=True" + (", parallel=True" if self.kind != "serial" else "")
+
+    def _header(self, calls, what: str) -> list[str]:
+        """The generated module's first lines: imports, and the globals of ``calls``."""
+        plan = self.plan
         header = ["# Generated by loomgraph.codegen; do not edit.",
-                  f"# graph: {plan.graph.name} ({plan.graph.file}); loop: {self.kind}",
+                  f"# graph: {plan.graph.name} ({plan.graph.file}); {what}",
                   "from numba import njit, prange",
                   "from loomgraph.fusion import copy_frame, copy_frame2, copy_rows", ""]
-        for ci, c in enumerate(plan.calls):
+        for ci in calls:
+            c = plan.calls[ci]
             header.append(f"{Names.kernel(ci)} = None  # {c.node}: set by the loader")
             for k in range(len(c.rows)):
                 header.append(f"{Names.row_pass(ci, k)} = None")
                 if c.rows[k].finish is not None:
                     header.append(f"{Names.finish(ci, k)} = None")
-        flags = "cache=True, nogil=True" + (", parallel=True" if self.kind != "serial" else "")
-        return "\n".join(header + ["", "", f"@njit({flags})"] + body) + "\n"
+        return header
 
 
 def generate_source(plan: Plan, *, fuse: bool = True, kind: str = "serial", stages=None,

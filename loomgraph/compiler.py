@@ -24,7 +24,7 @@ import os
 import numba
 import numpy as np
 
-from . import fusion
+from . import fusion, segments
 from . import parallel as parallel_mod
 from .adaptive import Adaptive
 from .codegen import LoopSource, functions
@@ -134,6 +134,7 @@ def compile_plan(plan: Plan, *, fuse: bool = True, parallel: bool | None = None,
     run_chunk.strategy = strategy
     run_chunk.parallel = strategy.kind != "serial"
     run_chunk.bands = loop.nb
+    run_chunk.segments = loop.segments      # generated functions the loop calls (0: one loop)
     run_chunk.adaptive = pick
     return run_chunk
 
@@ -145,11 +146,12 @@ class _Loop:
         self.plan, self.steps, self.strategy = plan, steps, strategy
         src = source or LoopSource(plan, steps, strategy.kind, strategy.stages, strategy.workers)
         self.source = src.build()
-        self.variants = {True: load_module(self.source, functions(plan)).run_chunk}
+        self.segments = len(src.segments)
+        self.variants = {True: _load(src)}
         height, width = plan.context.height, plan.context.width
         self.nb = band_count(height, width, strategy.kind == "bands") if bands is None else \
             max(1, min(int(bands), height))
-        buffers = [b.data for b in plan.buffers]
+        buffers = [plan.buffers[i].data for i in src.buffer_indices]
         values = list(src.arg_values)
         if strategy.kind == "frames":            # one set of buffers and scratch per worker
             k = strategy.workers
@@ -163,12 +165,21 @@ class _Loop:
         (uint8 frames, converted as they are copied into the input buffer)."""
         if alias not in self.variants:
             st = self.strategy
-            other = LoopSource(self.plan, self.steps, st.kind, st.stages, st.workers,
-                               alias_inputs=False).build()
-            self.variants[alias] = load_module(other, functions(self.plan)).run_chunk
+            self.variants[alias] = _load(LoopSource(self.plan, self.steps, st.kind, st.stages,
+                                                    st.workers, alias_inputs=False))
         return self.variants[alias]
 
     def __call__(self, n, t0, alias, args):
         inputs, records = args[:len(self.plan.inputs)], args[len(self.plan.inputs):]
         self.function(alias)(n, t0, self.plan.heads, self.plan.context.height, self.nb,
                              *inputs, *self.fixed, *records)
+
+
+def _load(src: LoopSource):
+    """The compiled ``run_chunk`` of a loop's source; for a long loop, the Python frame
+    loop over its compiled segments (:mod:`loomgraph.segments`)."""
+    text = src.build()
+    if not src.segments:
+        return load_module(text, functions(src.plan)).run_chunk
+    compiled = [load_module(seg.source, seg.functions).run_segment for seg in src.segments]
+    return segments.FrameLoop(compiled, src.segments, src.loop_names, src.rings, src.ring_slots)

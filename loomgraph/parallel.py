@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
-from . import fusion
+from . import fusion, segments
 from .plan import Plan, bind_arg, buffer_view
 from .rings import check_memory, slot_count
 
@@ -183,11 +183,14 @@ def choose(plan: Plan, steps, *, workers: int | None = None, chunk: int = 16,
     if in_groups:
         speedup = total / (total - in_groups + in_groups / workers)
         options.append(Strategy("bands", workers, predicted=speedup, costs=costs))
-    if stateless(plan) and chunk >= 2:
+    # A long schedule is built as segments (loomgraph.segments), which only the serial
+    # and bands loops are; the search over pipeline cuts would also grow as its cube.
+    long = sum(segments.weight(s) for s in steps) > segments.SEGMENT_CALLS
+    if stateless(plan) and chunk >= 2 and not long:
         k = min(workers, chunk)
         options.append(Strategy("frames", k, predicted=k * chunk / (k * -(-chunk // k)),
                                 costs=costs))
-    found = best_pipeline(plan, steps, costs, workers)
+    found = None if long else best_pipeline(plan, steps, costs, workers)
     if found is not None and chunk >= 2:
         slowest, stages = found
         k = max(stages) + 1
