@@ -107,13 +107,14 @@ class LoopSource:
     construction, ``arg_names``/``arg_values`` are the extra arguments and
     ``part_names`` those of them that are row-form scratch arrays.
 
-    ``segment_calls``: the most calls in one generated function; a longer
+    ``segment_calls``: the most calls in one generated function (default
+    :data:`loomgraph.segments.SEGMENT_CALLS`); a longer
     serial or bands loop is built as segments (:mod:`loomgraph.segments`),
     which ``build`` puts in ``segments`` (and ``buffer_indices`` lists the
     buffers the loop takes, in order)."""
 
     def __init__(self, plan: Plan, steps, kind: str = "serial", stages=None, workers: int = 1,
-                 alias_inputs: bool = True, segment_calls: int = segments.SEGMENT_CALLS):
+                 alias_inputs: bool = True, segment_calls: int | None = None):
         self.plan = plan
         self.segment_calls = segment_calls
         self.segments: list[segments.Segment] = []
@@ -129,7 +130,7 @@ class LoopSource:
         self.slots: set[tuple[int, int]] = set()     # (buffer, offset) of plain rings
         # A long serial or bands loop is built as segments; those read a one-slot buffer
         # through a view of its slot (an argument ``v{i}``), made once, not indexed per call.
-        self.parts = segments.split_steps(steps, segment_calls) \
+        self.parts = segments.split_steps(steps, segment_calls or segments.SEGMENT_CALLS) \
             if kind in ("serial", "bands") else [list(steps)]
         self.views: dict[int, str] = {}
         # A one-slot buffer needs no copy in or out: a graph input's slot is the input
@@ -289,13 +290,9 @@ class LoopSource:
             params = segments.free_names(body, known)
             used.update(params)
             calls = sorted({ci for step in part for ci in step_calls(step)})
-            nodes = [plan.calls[ci].node for ci in calls]
-            header = self._header(calls, f"segment {j + 1} of {len(self.parts)}: "
-                                         f"{nodes[0]} … {nodes[-1]}")
-            source = "\n".join(header + ["", "", f"@njit({self._flags()})",
-                                         f"def run_segment({', '.join(params)}):"] + body) + "\n"
-            self.segments.append(segments.Segment(Names.segment(j), params, source,
-                                                  functions(plan, calls)))
+            source, called = segments.segment_source(body, params, functions(plan, calls),
+                                                     self._flags())
+            self.segments.append(segments.Segment(Names.segment(j), params, source, called))
         self.buffer_indices = [b.index for b in plan.buffers if Names.buffer(b.index) in used]
         self.loop_names = [Names.input(n) for n in range(len(plan.inputs))] + \
             [Names.buffer(i) for i in self.buffer_indices] + self.arg_names + \
