@@ -107,8 +107,9 @@ class LoopSource:
     construction, ``arg_names``/``arg_values`` are the extra arguments and
     ``part_names`` those of them that are row-form scratch arrays.
 
-    ``segment_calls``: the most calls in one generated function (default
-    :data:`loomgraph.segments.SEGMENT_CALLS`); a longer
+    ``segment_calls``: cut the loop into segments of at most this many calls
+    (default: :data:`loomgraph.segments.SEGMENT_CALLS`, and only when the steps
+    are too many for one loop, :func:`loomgraph.segments.is_long`); a long
     serial or bands loop is built as segments (:mod:`loomgraph.segments`),
     which ``build`` puts in ``segments`` (and ``buffer_indices`` lists the
     buffers the loop takes, in order)."""
@@ -130,8 +131,8 @@ class LoopSource:
         self.slots: set[tuple[int, int]] = set()     # (buffer, offset) of plain rings
         # A long serial or bands loop is built as segments; those read a one-slot buffer
         # through a view of its slot (an argument ``v{i}``), made once, not indexed per call.
-        self.parts = segments.split_steps(steps, segment_calls or segments.SEGMENT_CALLS) \
-            if kind in ("serial", "bands") else [list(steps)]
+        cut = kind in ("serial", "bands") and (segment_calls or segments.is_long(steps))
+        self.parts = segments.split_steps(steps, segment_calls) if cut else [list(steps)]
         self.views: dict[int, str] = {}
         # A one-slot buffer needs no copy in or out: a graph input's slot is the input
         # chunk's frame itself, and a recorded port's slot is its record of this frame.

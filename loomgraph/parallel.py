@@ -185,7 +185,7 @@ def choose(plan: Plan, steps, *, workers: int | None = None, chunk: int = 16,
         options.append(Strategy("bands", workers, predicted=speedup, costs=costs))
     # A long schedule is built as segments (loomgraph.segments), which only the serial
     # and bands loops are; the search over pipeline cuts would also grow as its cube.
-    long = sum(segments.weight(s) for s in steps) > segments.SEGMENT_CALLS
+    long = segments.is_long(steps)
     if stateless(plan) and chunk >= 2 and not long:
         k = min(workers, chunk)
         options.append(Strategy("frames", k, predicted=k * chunk / (k * -(-chunk // k)),

@@ -4,8 +4,8 @@ The compiled loop (:mod:`loomgraph.codegen`) puts every step of a frame into
 one function.  LLVM's time to generate the machine code of one function grows
 faster than the function: a chain of 100 ``scale`` nodes took 9 s to compile,
 300 took 29 s and 1,000 did not finish in 600 s.  So a schedule of more than
-``SEGMENT_CALLS`` calls is cut into consecutive *segments* of at most that many
-calls; each segment is generated as a function ``run_segment`` in a module of
+``LOOP_CALLS`` (80) calls is cut into consecutive *segments* of at most
+``SEGMENT_CALLS`` (40) calls; each segment is generated as a function ``run_segment`` in a module of
 its own (cached on disk by Numba like the loop, :mod:`loomgraph.loop_cache`),
 and :class:`FrameLoop` calls the segments in order for every frame, passing
 each the arrays, ring heads and slots it reads.  Compile time then grows
@@ -21,9 +21,10 @@ to compile a function of many arguments grows faster than their number too
 few microseconds per segment and frame, small beside the layers of a graph
 this long.
 
-Every bundled graph has at most ``SEGMENT_CALLS`` calls (the largest,
-day_night, has 35 nodes), so it is still one fused loop with no extra call per
-frame.  A fused group of row passes longer than ``SEGMENT_CALLS`` is cut into
+Every bundled graph has at most ``LOOP_CALLS`` calls (the largest, day_night,
+makes 42 calls with 35 nodes; a graph of 40 layers with row forms stays under
+80), so it is still one fused loop with no extra call per frame, from the same
+source as before segments existed.  A fused group of row passes longer than ``SEGMENT_CALLS`` is cut into
 consecutive groups, each finish running after the loop of its own part: the
 later part reads only values that the earlier part has completed for every
 row, so the numbers do not change.
@@ -39,7 +40,9 @@ from dataclasses import dataclass
 
 from .fusion import Group, Kernel
 
-# The most calls (kernel calls, row passes and finishes) in one generated function.
+# A schedule of at most LOOP_CALLS calls (kernel calls, row passes and finishes) is one
+# loop; a longer one is cut into segments of at most SEGMENT_CALLS calls.
+LOOP_CALLS = 80
 SEGMENT_CALLS = 40     # at least 2: a row pass and its finish stay together
 
 
@@ -63,6 +66,11 @@ def _cut_group(group: Group, limit: int) -> list[Group]:
     if current.passes:
         parts.append(current)
     return parts
+
+
+def is_long(steps: list) -> bool:
+    """True if the steps make too many calls for one loop (``LOOP_CALLS``)."""
+    return sum(weight(s) for s in steps) > LOOP_CALLS
 
 
 def split_steps(steps: list, limit: int | None = None) -> list[list]:

@@ -62,6 +62,7 @@ def test_tpm_in_segments_gives_the_one_loops_numbers_bit_for_bit(monkeypatch):
     assert one.segments == 0
     for limit, options in ((6, {"parallel": False}),
                            (12, {"strategy": compiler.parallel_mod.Strategy("bands", 2), "bands": 3})):
+        monkeypatch.setattr(segments, "LOOP_CALLS", limit)
         monkeypatch.setattr(segments, "SEGMENT_CALLS", limit)
         _, plan = tpm_plan(size)
         executor, values = run_all_ports(plan, frames, **options)
