@@ -19,6 +19,7 @@ the node ratio (3 and 10 for 300 and 1,000 against 100).
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import subprocess
 import sys
@@ -60,7 +61,7 @@ def measure(text: str) -> tuple[float, float]:
     with tempfile.TemporaryDirectory() as cache:
         out = subprocess.run([sys.executable, "-c", CHILD.format(text=text)], check=True,
                              capture_output=True, text=True,
-                             env={**__import__("os").environ, "LOOMGRAPH_CACHE_DIR": cache})
+                             env={**os.environ, "LOOMGRAPH_CACHE_DIR": cache})
     compiled, interpreted = map(float, out.stdout.split())
     return compiled, interpreted
 

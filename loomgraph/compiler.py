@@ -13,7 +13,9 @@ Three rooms: :mod:`loomgraph.codegen` writes the loop's source (all generated
 names in one place), :mod:`loomgraph.loop_cache` writes it to the cache folder
 and loads it once per process (Numba's ``cache=True`` lets a second process
 skip compilation), and :mod:`loomgraph.adaptive` lets a parallel loop fall back
-to one core when that is faster.  This module binds them to a plan.
+to one core when that is faster.  A schedule too long for one function is
+compiled as segments of bounded size (:mod:`loomgraph.segments`), so that
+compile time grows linearly with the graph.  This module binds them to a plan.
 """
 
 from __future__ import annotations

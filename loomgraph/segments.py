@@ -5,29 +5,28 @@ one function.  LLVM's time to generate the machine code of one function grows
 faster than the function: a chain of 100 ``scale`` nodes took 9 s to compile,
 300 took 29 s and 1,000 did not finish in 600 s.  So a schedule of more than
 ``LOOP_CALLS`` (80) calls is cut into consecutive *segments* of at most
-``SEGMENT_CALLS`` (40) calls; each segment is generated as a function ``run_segment`` in a module of
-its own (cached on disk by Numba like the loop, :mod:`loomgraph.loop_cache`),
-and :class:`FrameLoop` calls the segments in order for every frame, passing
-each the arrays, ring heads and slots it reads.  Compile time then grows
-linearly with the graph (benchmarks/compile_time.py), and editing one node
-recompiles only its segment.  A segment's source uses local names only, so
-segments doing the same work (a repeated run of layers, in one graph or
-across graphs) share one compilation.
+``SEGMENT_CALLS`` (40) calls.  Each segment is generated as a function
+``run_segment`` in a module of its own (cached on disk by Numba like the loop,
+:mod:`loomgraph.loop_cache`), and :class:`FrameLoop` calls the segments in
+order for every frame, passing each the arrays, ring heads and slots it reads.
+Compile time then grows linearly with the graph (benchmarks/compile_time.py),
+and editing one node recompiles only its segment.  A segment's source uses
+local names only, so segments doing the same work (a repeated run of layers,
+in one graph or across graphs) share one compilation.
 
 The frame loop of segments runs in Python: a compiled loop calling the
-segments would take every array of the graph as an argument, and Numba's time
-to compile a function of many arguments grows faster than their number too
-(the 300-node loop took 90 s where the 100-node one took 14 s).  Its cost is a
-few microseconds per segment and frame, small beside the layers of a graph
-this long.
+segments takes every array of the graph as an argument, and Numba's time to
+compile a function of many arguments grows faster than their number too (the
+300-node loop alone took 88 s where the 100-node one took 14 s).  The Python
+loop costs a few microseconds per segment and frame, small beside the layers
+of a graph this long.
 
-Every bundled graph has at most ``LOOP_CALLS`` calls (the largest, day_night,
-makes 42 calls with 35 nodes; a graph of 40 layers with row forms stays under
-80), so it is still one fused loop with no extra call per frame, from the same
-source as before segments existed.  A fused group of row passes longer than ``SEGMENT_CALLS`` is cut into
-consecutive groups, each finish running after the loop of its own part: the
-later part reads only values that the earlier part has completed for every
-row, so the numbers do not change.
+Every bundled graph makes at most ``LOOP_CALLS`` calls (the largest,
+day_night, makes 42 with 35 nodes), so it is still one fused loop, from the
+same source as before segments existed.  A fused group of row passes longer
+than ``SEGMENT_CALLS`` is cut into consecutive groups, each finish running
+after the loop of its own part: the later part reads only values that the
+earlier part has completed for every row, so the numbers do not change.
 
 Hand-written because Numba offers no way to bound the size of the functions it
 compiles.

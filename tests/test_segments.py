@@ -48,8 +48,8 @@ def test_segments_are_bounded_and_keep_the_order_of_every_call():
         assert sorted(cut) == sorted(whole)
         passes = [c for c in cut if c[0] != "finish"]
         assert passes == [c for c in whole if c[0] != "finish"], limit
-        for kind, (ci, k) in [c for c in cut if c[0] == "finish"]:      # after its own pass
-            assert cut.index(("finish", (ci, k))) > cut.index(("pass", (ci, k)))
+        for _, done in [c for c in cut if c[0] == "finish"]:      # after its own pass
+            assert cut.index(("finish", done)) > cut.index(("pass", done))
 
 
 def test_tpm_in_segments_gives_the_one_loops_numbers_bit_for_bit(monkeypatch):
@@ -60,8 +60,8 @@ def test_tpm_in_segments_gives_the_one_loops_numbers_bit_for_bit(monkeypatch):
     graph, plan = tpm_plan(size)
     one, reference = run_all_ports(plan, frames, parallel=False)
     assert one.segments == 0
-    for limit, options in ((6, {"parallel": False}),
-                           (12, {"strategy": compiler.parallel_mod.Strategy("bands", 2), "bands": 3})):
+    bands = {"strategy": compiler.parallel_mod.Strategy("bands", 2), "bands": 3}
+    for limit, options in ((6, {"parallel": False}), (12, bands)):
         monkeypatch.setattr(segments, "LOOP_CALLS", limit)
         monkeypatch.setattr(segments, "SEGMENT_CALLS", limit)
         _, plan = tpm_plan(size)
