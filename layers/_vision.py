@@ -3,6 +3,11 @@
 These layers' kernels are plain Python functions: FAST, Lucas–Kanade, SIFT, SURF and
 template matching are library jobs, so the graphs that use them run on the interpreted
 executor.  Everything here is deterministic for a given frame pair.
+
+The keypoint detectors are the costly part, and a pair's previous frame is the last pair's
+current one: :func:`feature_memory`, :func:`recall_features` and :func:`keep_features` let a
+layer keep the current frame's keypoints and descriptors as its state and reuse them the
+next frame, when the frame given as previous is the very frame they were found on.
 """
 
 from __future__ import annotations
@@ -87,3 +92,41 @@ def surf_features(image: np.ndarray, threshold: float, upsample: int = 1,
     # mahotas gives (y, x) in the enlarged image's pixel-centre coordinates
     xy = np.ascontiguousarray((rows[:, [1, 0]] + 0.5) / k - 0.5, np.float32)
     return xy, (rows[:, 2] / k).astype(np.float32), np.ascontiguousarray(rows[:, 6:], np.float32)
+
+
+#: keypoints a layer's feature memory holds; a frame with more is simply not kept
+FEATURE_CAPACITY = 2048
+
+
+def feature_memory(height: int, width: int, descriptor_size: int) -> dict[str, np.ndarray]:
+    """Initial layer state for one frame's features: the uint8 frame they were found on, a
+    table of rows ``x, y, size, descriptor…`` and the row count (-1: nothing kept)."""
+    return {"kept_frame": np.zeros((height, width), np.uint8),
+            "kept_features": np.zeros((FEATURE_CAPACITY, 3 + descriptor_size), np.float32),
+            "kept_count": np.full(1, -1, np.int64)}
+
+
+def recall_features(image: np.ndarray, kept_frame, kept_features, kept_count, detect):
+    """``detect(image)``, or the kept features when they were found on this very image
+    (the detectors are deterministic, so both give the same arrays)."""
+    n = int(kept_count[0])
+    if n >= 0 and kept_frame.shape == image.shape and np.array_equal(kept_frame, image):
+        rows = kept_features[:n]
+        return (np.ascontiguousarray(rows[:, :2]), rows[:, 2].copy(),
+                np.ascontiguousarray(rows[:, 3:]))
+    return detect(image)
+
+
+def keep_features(image: np.ndarray, features, kept_frame, kept_features, kept_count) -> None:
+    """Store ``features`` (xy, size, descriptors) of ``image`` in the layer state."""
+    xy, size, desc = features
+    n = len(xy)
+    if n > len(kept_features) or kept_frame.shape != image.shape or \
+            desc.shape[1] != kept_features.shape[1] - 3:
+        kept_count[0] = -1
+        return
+    kept_frame[...] = image
+    kept_features[:n, :2] = xy
+    kept_features[:n, 2] = size
+    kept_features[:n, 3:] = desc
+    kept_count[0] = n

@@ -7,7 +7,8 @@ import numpy as np
 
 from loomgraph import Layer, LayerParams, Port, param
 
-from ._vision import ratio_test_matches, sift_features, to_uint8
+from ._vision import (feature_memory, keep_features, ratio_test_matches, recall_features,
+                      sift_features, to_uint8)
 
 
 def hull_area(points: np.ndarray) -> float:
@@ -17,11 +18,12 @@ def hull_area(points: np.ndarray) -> float:
     return float(cv2.contourArea(cv2.convexHull(np.float32(points))))
 
 
-def hull_ratio(previous: np.ndarray, current: np.ndarray, *, match_ratio: float,
-               require_growth: bool, max_features: int, min_growth: float = 1.0) -> tuple[float, int]:
-    """Area ratio (new / old) of the hulls of the matched keypoints, and the matches used."""
-    xy0, size0, d0 = sift_features(previous, max_features)
-    xy1, size1, d1 = sift_features(current, max_features)
+def hull_ratio(features0, features1, *, match_ratio: float, require_growth: bool,
+               min_growth: float = 1.0) -> tuple[float, int]:
+    """Area ratio (new / old) of the hulls of the matched keypoints, and the matches used,
+    given the previous and the current frame's features (xy, size, descriptors)."""
+    xy0, size0, d0 = features0
+    xy1, size1, d1 = features1
     pairs = [(i, j) for i, j in ratio_test_matches(d0, d1, match_ratio)
              if not require_growth or size1[j] > min_growth * size0[i]]
     if len(pairs) < 3:
@@ -33,11 +35,16 @@ def hull_ratio(previous: np.ndarray, current: np.ndarray, *, match_ratio: float,
     return after / before, len(pairs)
 
 
-def feature_area_kernel(luminance, previous, ratio, matches, alarm, match_ratio, require_growth,
-                        min_growth, max_features, threshold):
-    r, n = hull_ratio(to_uint8(previous), to_uint8(luminance), match_ratio=match_ratio,
-                      require_growth=require_growth, max_features=max_features,
-                      min_growth=min_growth)
+def feature_area_kernel(luminance, previous, ratio, matches, alarm, kept_frame, kept_features,
+                        kept_count, match_ratio, require_growth, min_growth, max_features,
+                        threshold):
+    detect = lambda image: sift_features(image, max_features)
+    now = to_uint8(luminance)
+    features0 = recall_features(to_uint8(previous), kept_frame, kept_features, kept_count, detect)
+    features1 = detect(now)
+    keep_features(now, features1, kept_frame, kept_features, kept_count)
+    r, n = hull_ratio(features0, features1, match_ratio=match_ratio,
+                      require_growth=require_growth, min_growth=min_growth)
     ratio[0] = r
     matches[0] = n
     alarm[0] = r > threshold
@@ -51,7 +58,8 @@ class FeatureArea(Layer):
     factor ``min_growth``) are kept, the size comparison FD-A shares with FD-S.  ``ratio = area(hull(new points)) /
     area(hull(old points))`` of the matched points' convex hulls (1 when fewer than three
     matches); for a zoom by s it is s².  The alarm is ``ratio > threshold``, the thesis'
-    "empirical value".  A library-calling (plain Python) kernel.
+    "empirical value".  The current frame's keypoints are kept as state and reused as the
+    previous frame's on the next frame.  A library-calling (plain Python) kernel.
     """
 
     name = "feature_area"
@@ -60,6 +68,7 @@ class FeatureArea(Layer):
     outputs = {"ratio": Port("scalar", "convex-hull area ratio new / old (1 = none)"),
                "matches": Port("scalar", "matched keypoints used"),
                "alarm": Port("flag", "ratio above the threshold")}
+    state = ("kept_frame", "kept_features", "kept_count")
 
     class Params(LayerParams):
         threshold: float = param(1.2, gt=0, choice=True,
@@ -73,6 +82,10 @@ class FeatureArea(Layer):
                                   doc="size factor a keypoint must grow by [choice: 1.05; SIFT "
                                       "sizes of static keypoints jitter by a few per cent]")
         max_features: int = param(0, ge=0, le=100000, doc="SIFT keypoints kept (0 = all)")
+
+    @classmethod
+    def initial_state(cls, params, context):
+        return feature_memory(context.height, context.width, 128)
 
     @staticmethod
     def constants(params, context):

@@ -9,7 +9,8 @@ import numpy as np
 
 from loomgraph import Layer, LayerParams, Port, param
 
-from ._vision import ratio_test_matches, sift_features, surf_features, to_uint8
+from ._vision import (feature_memory, keep_features, ratio_test_matches, recall_features,
+                      sift_features, surf_features, to_uint8)
 
 
 def _magnified_patch(image: np.ndarray, centre, side: int, s: float) -> np.ndarray:
@@ -41,16 +42,20 @@ def best_scale(previous: np.ndarray, current: np.ndarray, p0, p1, half: int, sca
     return float(scales[k]), errors[k], errors[0]
 
 
-def expanding_keypoints(previous: np.ndarray, current: np.ndarray, *, detector: str,
-                        surf_threshold: float, upsample: int, match_ratio: float, template_factor: float,
-                        scales, min_scale: float, error_ratio: float, margin: int) -> list[float]:
-    """The confirmed expansion scale of every keypoint that grew between two uint8 frames."""
+def detect_features(image: np.ndarray, detector: str, surf_threshold: float, upsample: int):
+    """Keypoints of one uint8 frame: (xy, size, descriptors) by SURF (mahotas) or SIFT."""
     if detector == "surf":
-        xy0, size0, d0 = surf_features(previous, surf_threshold, upsample)
-        xy1, size1, d1 = surf_features(current, surf_threshold, upsample)
-    else:
-        xy0, size0, d0 = sift_features(previous)
-        xy1, size1, d1 = sift_features(current)
+        return surf_features(image, surf_threshold, upsample)
+    return sift_features(image)
+
+
+def expanding_keypoints(previous: np.ndarray, current: np.ndarray, features0, features1, *,
+                        match_ratio: float, template_factor: float, scales, min_scale: float,
+                        error_ratio: float, margin: int) -> list[float]:
+    """The confirmed expansion scale of every keypoint that grew between two uint8 frames,
+    given each frame's features (xy, size, descriptors)."""
+    xy0, size0, d0 = features0
+    xy1, size1, d1 = features1
     prev_f, cur_f = np.float32(previous), np.float32(current)
     confirmed = []
     for i, j in ratio_test_matches(d0, d1, match_ratio):
@@ -63,12 +68,16 @@ def expanding_keypoints(previous: np.ndarray, current: np.ndarray, *, detector: 
     return confirmed
 
 
-def feature_scale_kernel(luminance, previous, ratio, expanding, alarm, detector, surf_threshold,
-                         upsample, match_ratio, template_factor, scales, min_scale, error_ratio, margin,
-                         min_keypoints, threshold):
-    found = expanding_keypoints(to_uint8(previous), to_uint8(luminance), detector=detector,
-                                surf_threshold=surf_threshold, upsample=upsample,
-                                match_ratio=match_ratio,
+def feature_scale_kernel(luminance, previous, ratio, expanding, alarm, kept_frame, kept_features,
+                         kept_count, detector, surf_threshold, upsample, match_ratio,
+                         template_factor, scales, min_scale, error_ratio, margin, min_keypoints,
+                         threshold):
+    before, now = to_uint8(previous), to_uint8(luminance)
+    detect = lambda image: detect_features(image, detector, surf_threshold, upsample)
+    features0 = recall_features(before, kept_frame, kept_features, kept_count, detect)
+    features1 = detect(now)
+    keep_features(now, features1, kept_frame, kept_features, kept_count)
+    found = expanding_keypoints(before, now, features0, features1, match_ratio=match_ratio,
                                 template_factor=template_factor, scales=scales,
                                 min_scale=min_scale, error_ratio=error_ratio, margin=margin)
     expanding[0] = len(found)
@@ -88,7 +97,10 @@ class FeatureScale(Layer):
     ``ratio`` is the mean confirmed scale (1.0 when none), ``expanding`` their number, and
     the alarm needs a group of at least ``min_keypoints`` of them with ``ratio ≥ threshold``.
     SURF comes from ``mahotas`` (OpenCV's SURF is patented and absent from the wheels);
-    ``detector: sift`` substitutes OpenCV SIFT.  A library-calling (plain Python) kernel.
+    ``detector: sift`` substitutes OpenCV SIFT.  The current frame's keypoints and
+    descriptors are kept as state and reused as the previous frame's on the next frame
+    (when the previous input is that very frame), so each frame is detected once.  A
+    library-calling (plain Python) kernel.
     """
 
     name = "feature_scale"
@@ -97,6 +109,7 @@ class FeatureScale(Layer):
     outputs = {"ratio": Port("scalar", "mean confirmed expansion scale (1 = none)"),
                "expanding": Port("scalar", "number of confirmed expanding keypoints"),
                "alarm": Port("flag", "a group of expanding keypoints")}
+    state = ("kept_frame", "kept_features", "kept_count")
 
     class Params(LayerParams):
         threshold: float = param(1.2, ge=1, doc="alarm when the expansion ratio reaches this")
@@ -117,6 +130,10 @@ class FeatureScale(Layer):
         error_ratio: float = param(0.8, gt=0, le=1, choice=True,
                                    doc="best-scale error must be below this times the 1.0 error")
         margin: int = param(2, ge=0, le=50, unit="px", doc="search margin around the new keypoint")
+
+    @classmethod
+    def initial_state(cls, params, context):
+        return feature_memory(context.height, context.width, 64 if params.detector == "surf" else 128)
 
     @staticmethod
     def constants(params, context):

@@ -25,3 +25,25 @@ def test_a_static_scene_does_not_alarm():
 def test_hull_area_of_a_square():
     import numpy as np
     assert hull_area(np.array([[0, 0], [2, 0], [2, 2], [0, 2], [1, 1]], float)) == 4.0
+
+
+def test_kept_keypoints_give_the_outputs_of_detecting_both_frames(monkeypatch):
+    """A short loom: kept SIFT features give what detecting both frames gives, detecting
+    each frame once."""
+    import numpy as np
+    import loomgraph.layers.feature_area as fa
+    from loomgraph.testing import call_kernel
+    frames = [zoom(photo(), 1.08 ** k) for k in range(5)]
+    p = FeatureArea.Params()
+    calls = []
+    sift = fa.sift_features
+    monkeypatch.setattr(fa, "sift_features", lambda *a: calls.append(1) or sift(*a))
+    state = FeatureArea.initial_state(p, CTX)
+    kept = [call_kernel(FeatureArea, p, CTX, [frames[t], frames[t - 1]], t=t, state=state)
+            for t in range(1, len(frames))]
+    assert len(calls) == len(frames)
+    fresh = [call_kernel(FeatureArea, p, CTX, [frames[t], frames[t - 1]], t=t)
+             for t in range(1, len(frames))]
+    for a, b in zip(kept, fresh):
+        assert all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert all(out[0][0] > 1.0 for out in kept)              # every step is a growth
