@@ -124,7 +124,7 @@ def _metric_columns(metrics: list[str], groups: list[dict[str, Any]]) -> list[st
         elif m == "alarm_frame":
             columns += ["alarms", "alarm_frame"]
         elif m == "time":
-            columns.append("ms_per_frame")
+            columns += ["ms_per_frame", "compile_s"]
         elif m in ("nmp_max", "loe", "f_measure"):
             columns.append(m)
     if "nmp_max" not in columns and any(g.get("nmp_max") is not None for g in groups):
@@ -134,7 +134,7 @@ def _metric_columns(metrics: list[str], groups: list[dict[str, Any]]) -> list[st
 
 HEADERS = {"d_r": "D_R", "f_a": "F_A", "balanced_accuracy": "balanced acc.",
            "alarm_frame": "mean alarm frame", "alarms": "runs alarming",
-           "ms_per_frame": "ms / frame", "nmp_max": "mean peak NMP", "loe": "LOE",
+           "ms_per_frame": "ms / frame", "compile_s": "compile s (mean)", "nmp_max": "mean peak NMP", "loe": "LOE",
            "f_measure": "F-measure"}
 
 

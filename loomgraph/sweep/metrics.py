@@ -5,9 +5,10 @@ Per run (one task: one model × parameter point × sequence):
 * ``alarm_frame`` — the first frame of B6, and the verdict under the
   dataset's scoring rule (TP, FN, premature, FP, TN);
 * ``nmp_max`` and the frame where the NMP peaks;
-* ``time`` — wall-clock seconds of ``Graph.run`` and ms per frame (on a
-  worker's first run of a graph in ``compiled`` mode this includes loading the
-  cached kernels);
+* ``time`` — wall-clock seconds of ``Graph.run`` and ms per frame, after a
+  warm-up run that compiles the graph (or loads its cached kernels); the
+  warm-up's seconds are ``compile_s``, 0 when the worker was already warm
+  (:func:`loomgraph.sweep.tasks.warm_up`);
 * ``loe`` — the lightness-order error (thesis 4.6–4.7, :mod:`loomgraph.metrics.loe`)
   of a frame output against the same sequence under normal light;
 * ``f_measure`` — N-cues, precision, recall and F-measure (thesis 5.18–5.19,
@@ -127,7 +128,7 @@ def group_metrics(rows: Iterable[dict[str, Any]]) -> dict[str, Any]:
     alarms = [r["alarm_frame"] for r in ok if r.get("alarm_frame") is not None]
     out["alarms"] = len(alarms)
     out["alarm_frame"] = mean(alarms) if alarms else None
-    for key in ("nmp_max", "ms_per_frame", "loe", "f_measure", "n_cues"):
+    for key in ("nmp_max", "ms_per_frame", "compile_s", "loe", "f_measure", "n_cues"):
         values = [r[key] for r in ok if r.get(key) is not None]
         out[key] = mean(values) if values else None
     return out

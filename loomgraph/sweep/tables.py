@@ -15,7 +15,7 @@ from .metrics import group_metrics
 from .storage import Store
 
 RUN_COLUMNS = ("frames", "alarm_frame", "verdict", "hit", "nmp_max", "nmp_peak_frame",
-               "ms_per_frame", "loe", "f_measure", "n_cues", "precision", "recall")
+               "ms_per_frame", "compile_s", "loe", "f_measure", "n_cues", "precision", "recall")
 
 
 def collect(store: Store, plan: dict[str, Any], *, full: bool = False) -> list[dict[str, Any]]:

@@ -10,6 +10,12 @@ parameter or dataset is a new task.
 sweep folder, reuses a result that is already there, and otherwise records
 an attempt, runs the graph, and writes the result once (see
 :mod:`loomgraph.sweep.storage` for the guarantees).
+
+Timing: the first run of a graph structure in a worker compiles (or loads from the cache)
+its kernels and loop, which made a cold task's ms/frame 60-100× a warm one's.  So each
+worker first runs every graph structure it meets on its first ``WARM_FRAMES`` frames
+(:func:`warm_up`); that run's seconds are the task's ``compile_s``, 0 when the worker had
+already warmed this structure, and ``ms_per_frame`` times only the run that follows.
 """
 
 from __future__ import annotations
@@ -144,8 +150,32 @@ def build_graph(payload: dict[str, Any]):
     return graph.with_params(payload["overrides"]) if payload["overrides"] else graph
 
 
+#: frames of the warm-up run (see the module docstring)
+WARM_FRAMES = 2
+_WARMED: set[tuple] = set()          # graph structures this worker process has run
+
+
+def warm_up(payload: dict[str, Any], graph, frames, fps, size, mode: str) -> float:
+    """Run ``graph`` on its first frames the first time this worker meets its structure
+    (the graph file's document, the frame size, the mode and the probes: parameter points
+    of one model share their compiled loop, as constants are the loop's arguments);
+    returns the seconds that took, 0.0 when the worker was already warm for it."""
+    key = (json.dumps(payload["graph"], sort_keys=True, default=str), tuple(size or ()), mode,
+           tuple(payload["probes"]))
+    if key in _WARMED or len(frames) == 0:
+        return 0.0
+    start = time.perf_counter()
+    graph.run(frames[:WARM_FRAMES], fps=fps, size=size, mode=mode, probes=payload["probes"])
+    _WARMED.add(key)
+    return time.perf_counter() - start
+
+
 def compute(payload: dict[str, Any]) -> dict[str, Any]:
-    """Run the task's graph on its sequence; returns metrics, curves and probe images."""
+    """Run the task's graph on its sequence; returns metrics, curves and probe images.
+
+    The timed run comes after :func:`warm_up`: the record's ``compile_s`` is the warm-up's
+    seconds, ``elapsed_s`` and ``ms_per_frame`` the timed run's alone.
+    """
     from .datasets import open_frames
     from .metrics import run_metrics
     graph = build_graph(payload)
@@ -155,9 +185,11 @@ def compute(payload: dict[str, Any]) -> dict[str, Any]:
     frames, fps, size = open_frames(payload["source"], size, run.get("fps"),
                                     colour="rgb" if kinds == {"rgb"} else "grey",
                                     graph_fps=graph.fps)
-    result = graph.run(frames, fps=fps, size=size, mode=run.get("mode", "compiled"),
-                       probes=payload["probes"])
+    mode = run.get("mode", "compiled")
+    compile_s = warm_up(payload, graph, frames, fps, size, mode)
+    result = graph.run(frames, fps=fps, size=size, mode=mode, probes=payload["probes"])
     metrics = run_metrics(result, payload)
+    metrics["compile_s"] = compile_s
     curves = {}
     for name in payload["curves"]:
         values = result.outputs.get(name)
