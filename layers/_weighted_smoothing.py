@@ -8,8 +8,19 @@ where D_x, D_y are forward differences with a zero gradient past the last column
 With μ = 1 and g = 0 it is the weighted smoothing of LIME's sped-up solver and of the
 relative-total-variation smoothing that BIMEF borrows; with small μ and target gradients g
 it is the screened Poisson integration of a gradient-domain method.  No library ships this
-exact operator, so it is assembled here with scipy.sparse and solved by SuperLU; with unit
-weights and a constant μ, :func:`screened_poisson` solves it exactly by the DCT instead.
+exact operator.  The matrix is symmetric positive definite, and :func:`solve` offers two ways:
+
+* ``solver="cg"`` (the default): scipy's conjugate gradients, matrix-free, preconditioned by
+  one V-cycle of the aggregation multigrid of :mod:`._multigrid`, from ``x₀ = b``, stopping
+  when ``‖r‖ ≤ tol · ‖rhs‖``.  Memory is a few arrays of the image's size, so it runs at
+  4000 × 3000.  A diagonal (Jacobi) preconditioner needed 2,548 iterations for LIME at
+  1280 × 960 and tol 10⁻²; this one needs ~40–90 (benchmarks/enhancer_solvers.py).
+* ``solver="direct"``: the matrix assembled with scipy.sparse and factorised by SuperLU,
+  exact to rounding, but its fill-in grows faster than the pixel count (2.8 GB for LIME at
+  1280 × 960).
+
+With unit weights and a constant μ, :func:`screened_poisson` solves the system exactly by
+the DCT instead.
 """
 
 from __future__ import annotations
@@ -43,10 +54,60 @@ def gradients(image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return gx, gy
 
 
+#: the ways :func:`solve` can solve the system; layers expose them as a ``solver`` [choice]
+SOLVERS = ("cg", "direct")
+#: CG's default relative residual; its effect on LOE is measured in benchmarks/RESULTS.md
+TOLERANCE = 1e-3
+
+
 def solve(b: np.ndarray, wx: np.ndarray, wy: np.ndarray, lam: float, *,
           mu: np.ndarray | float = 1.0, gx: np.ndarray | None = None,
-          gy: np.ndarray | None = None) -> np.ndarray:
-    """Solve the system in the module docstring for an (H, W) image; returns (H, W) float64."""
+          gy: np.ndarray | None = None, solver: str = "cg",
+          tol: float = TOLERANCE) -> np.ndarray:
+    """Solve the system in the module docstring for an (H, W) image; returns (H, W) float64.
+
+    ``solver`` is ``"cg"`` (multigrid-preconditioned CG to relative residual ``tol``) or
+    ``"direct"`` (SuperLU); see the module docstring.
+    """
+    if solver not in SOLVERS:
+        raise ValueError(f"solver {solver!r}: give one of {', '.join(SOLVERS)}")
+    if not 0.0 < tol < 1.0:
+        raise ValueError(f"tol {tol!r}: give a relative residual between 0 and 1")
+    if solver == "cg":
+        return _solve_cg(b, wx, wy, lam, mu, gx, gy, tol)
+    return _solve_direct(b, wx, wy, lam, mu, gx, gy)
+
+
+def _solve_cg(b, wx, wy, lam, mu, gx, gy, tol) -> np.ndarray:
+    from ._multigrid import AggregationMultigrid, apply
+    h, w = b.shape
+    n = h * w
+    b = np.asarray(b, np.float64)
+    mu_a = np.ascontiguousarray(np.broadcast_to(np.asarray(mu, np.float64), (h, w)))
+    lwx = np.multiply(wx, lam, dtype=np.float64)
+    lwx[:, -1] = 0.0                    # no edge past the last column / row
+    lwy = np.multiply(wy, lam, dtype=np.float64)
+    lwy[-1, :] = 0.0
+    rhs = mu_a * b
+    if gx is not None or gy is not None:
+        zero = np.zeros((h, w))
+        rhs += divergence(lwx * (zero if gx is None else gx), lwy * (zero if gy is None else gy))
+    preconditioner = AggregationMultigrid(mu_a, lwx, lwy, sweeps=2, over=1.5)
+    product = np.empty((h, w))
+
+    def matvec(v):
+        apply(v.reshape(h, w), mu_a, lwx, lwy, product)
+        return product.ravel()
+
+    op = sparse_linalg.LinearOperator((n, n), matvec=matvec, dtype=np.float64)
+    m = sparse_linalg.LinearOperator(
+        (n, n), matvec=lambda v: preconditioner.vcycle(v.reshape(h, w)).ravel(), dtype=np.float64)
+    x, info = sparse_linalg.cg(op, rhs.ravel(), x0=np.array(b, np.float64).ravel(), rtol=tol,
+                               M=m, maxiter=1000)
+    return x.reshape(h, w)
+
+
+def _solve_direct(b, wx, wy, lam, mu, gx, gy) -> np.ndarray:
     h, w = b.shape
     n = h * w
     # Row-major flattening: x changes fastest, so D_x acts within a row and D_y across rows.

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import cv2
 import numpy as np
 
 from loomgraph import Layer, LayerParams, Port, param
 from loomgraph.extras import require
 
-from ._weighted_smoothing import gradients, solve
+from ._weighted_smoothing import SOLVERS, TOLERANCE, gradients, solve
 
 
 def brightness_transfer(p: np.ndarray, k: float, a: float, b: float) -> np.ndarray:
@@ -25,7 +27,8 @@ def image_entropy(values: np.ndarray) -> float:
     return float(-(p * np.log2(p)).sum())
 
 
-def texture_smooth(t_b: np.ndarray, lam: float, window: int, sharpness: float) -> np.ndarray:
+def texture_smooth(t_b: np.ndarray, lam: float, window: int, sharpness: float,
+                   solver: str = "cg", tol: float = TOLERANCE) -> np.ndarray:
     """Edge-preserving smoothing of the illumination with relative-total-variation weights
     ``W_d = 1 / (|box_window ∗ ∂_d t| · |∂_d t| + sharpness)`` and ``(I + λ L_W) t = t_b``."""
     gx, gy = gradients(t_b)
@@ -33,11 +36,12 @@ def texture_smooth(t_b: np.ndarray, lam: float, window: int, sharpness: float) -
     box_y = cv2.blur(gy, (1, window), borderType=cv2.BORDER_REFLECT)
     wx = 1.0 / (np.abs(box_x * window) * np.abs(gx) + sharpness)
     wy = 1.0 / (np.abs(box_y * window) * np.abs(gy) + sharpness)
-    return solve(t_b, wx, wy, lam)
+    return solve(t_b, wx, wy, lam, solver=solver, tol=tol)
 
 
 def bimef_enhance(rgb: np.ndarray, *, mu: float, a: float, b: float, lam: float, window: int,
-                  sharpness: float, dark: float, k_max: float) -> tuple[np.ndarray, float]:
+                  sharpness: float, dark: float, k_max: float, solver: str = "cg",
+                  tol: float = TOLERANCE) -> tuple[np.ndarray, float]:
     """Enhance a 0..255 RGB image; returns (enhanced RGB 0..255, the chosen exposure ratio k)."""
     image = np.asarray(rgb, np.float64) / 255.0
     h, w = image.shape[:2]
@@ -45,7 +49,7 @@ def bimef_enhance(rgb: np.ndarray, *, mu: float, a: float, b: float, lam: float,
     t_b = image.max(axis=2)
     hh, hw = max(1, h // 2), max(1, w // 2)
     small = cv2.resize(t_b, (hw, hh), interpolation=cv2.INTER_AREA)
-    t = cv2.resize(texture_smooth(small, lam, window, sharpness), (w, h),
+    t = cv2.resize(texture_smooth(small, lam, window, sharpness, solver, tol), (w, h),
                    interpolation=cv2.INTER_LINEAR)
     t = np.clip(t, 0.0, 1.0)
     # exposure ratio: maximise the entropy of the brightened dark pixels (geometric mean of RGB)
@@ -65,9 +69,10 @@ def bimef_enhance(rgb: np.ndarray, *, mu: float, a: float, b: float, lam: float,
     return (np.clip(fused, 0.0, 1.0) * 255.0).astype(np.float32), k
 
 
-def bimef_kernel(rgb, enhanced, mu, a, b, lam, window, sharpness, dark, k_max):
+def bimef_kernel(rgb, enhanced, mu, a, b, lam, window, sharpness, dark, k_max, solver, tol):
     enhanced[...] = bimef_enhance(rgb, mu=mu, a=a, b=b, lam=lam, window=window,
-                                  sharpness=sharpness, dark=dark, k_max=k_max)[0]
+                                  sharpness=sharpness, dark=dark, k_max=k_max, solver=solver,
+                                  tol=tol)[0]
 
 
 class Bimef(Layer):
@@ -75,7 +80,8 @@ class Bimef(Layer):
 
     Two "exposures" are fused.  The scene illumination ``T`` is ``max_c I^c`` smoothed,
     at half resolution, by relative-total-variation weights (``λ = 0.5``, box window 5,
-    sharpness 0.001) and a sparse solve.  The synthetic exposure is
+    sharpness 0.001) and a sparse solve (multigrid-preconditioned CG to relative residual
+    ``tol``, or SuperLU with ``solver: direct``).  The synthetic exposure is
     ``J = g(I, k) = e^{b(1−k^a)} I^{k^a}``, the camera response model with
     ``a = −0.3293, b = 1.1258``.  Its ratio ``k ∈ [1, 7]`` maximises the entropy of the
     brightened geometric-mean luminance of the dark pixels (T < 0.5, on a 50 × 50
@@ -96,11 +102,16 @@ class Bimef(Layer):
         sharpness: float = param(1e-3, gt=0, doc="ε of the texture weights")
         dark: float = param(0.5, gt=0, le=1, doc="illumination below which a pixel is dark")
         k_max: float = param(7.0, gt=1, doc="largest exposure ratio searched")
+        solver: Literal[SOLVERS] = param(
+            "cg", choice=True, doc="cg (multigrid-preconditioned CG) or direct (SuperLU) "
+                                   "[choice: cg; LOE within 2 % of direct, benchmarks/RESULTS.md]")
+        tol: float = param(TOLERANCE, gt=0, lt=1, choice=True,
+                           doc="CG's relative residual [choice: 1e-3]")
 
     @staticmethod
     def constants(params, context):
         return (float(params.mu), float(params.a), float(params.b), float(params.lam),
                 int(params.window), float(params.sharpness), float(params.dark),
-                float(params.k_max))
+                float(params.k_max), params.solver, float(params.tol))
 
     kernel = staticmethod(bimef_kernel)

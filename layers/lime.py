@@ -9,7 +9,7 @@ import numpy as np
 
 from loomgraph import Layer, LayerParams, Port, param
 
-from ._weighted_smoothing import gradients, solve
+from ._weighted_smoothing import SOLVERS, TOLERANCE, gradients, solve
 
 
 def structure_weights(t_hat: np.ndarray, strategy: str, sigma: float,
@@ -26,22 +26,24 @@ def structure_weights(t_hat: np.ndarray, strategy: str, sigma: float,
 
 
 def lime_enhance(rgb: np.ndarray, *, lam: float, sigma: float, gamma: float, strategy: str,
-                 eps: float) -> tuple[np.ndarray, np.ndarray]:
+                 eps: float, solver: str = "cg",
+                 tol: float = TOLERANCE) -> tuple[np.ndarray, np.ndarray]:
     """Enhance a 0..255 RGB image; returns (enhanced RGB 0..255, refined illumination T)."""
     image = np.asarray(rgb, np.float64) / 255.0
     t_hat = image.max(axis=2)                                       # T̂ = max_c L^c
     wx, wy = structure_weights(t_hat, strategy, sigma, eps)
     gx, gy = gradients(t_hat)
     # the sped-up solver: (I + α Σ_d D_dᵀ Diag(W_d / (|∇_d T̂| + ε)) D_d) t = t̂
-    t = solve(t_hat, wx / (np.abs(gx) + eps), wy / (np.abs(gy) + eps), lam)
+    t = solve(t_hat, wx / (np.abs(gx) + eps), wy / (np.abs(gy) + eps), lam, solver=solver,
+              tol=tol)
     t = np.clip(t, eps, 1.0) ** gamma                               # gamma correction of T
     out = np.clip(image / t[..., None], 0.0, 1.0)                   # R = L / T (Retinex)
     return (out * 255.0).astype(np.float32), t
 
 
-def lime_kernel(rgb, enhanced, lam, sigma, gamma, strategy, eps):
+def lime_kernel(rgb, enhanced, lam, sigma, gamma, strategy, eps, solver, tol):
     enhanced[...] = lime_enhance(rgb, lam=lam, sigma=sigma, gamma=gamma, strategy=strategy,
-                                 eps=eps)[0]
+                                 eps=eps, solver=solver, tol=tol)[0]
 
 
 class Lime(Layer):
@@ -49,7 +51,9 @@ class Lime(Layer):
 
     Initial illumination ``T̂(x) = max_c L^c(x)``; refined by the sped-up solver
     ``min_T ‖T̂ − T‖² + λ Σ_x Σ_{d∈{h,v}} W_d(x) (∇_d T(x))² / (|∇_d T̂(x)| + ε)``, i.e. the
-    sparse system ``(I + λ Σ_d D_dᵀ Diag(W_d / (|∇_d T̂| + ε)) D_d) t = t̂`` (scipy.sparse);
+    sparse system ``(I + λ Σ_d D_dᵀ Diag(W_d / (|∇_d T̂| + ε)) D_d) t = t̂``, solved by
+    multigrid-preconditioned CG to relative residual ``tol`` (``solver: direct``: SuperLU,
+    the authors' exact solve, which needs 2.8 GB at 1280 × 960);
     the weights ``W_d`` follow ``strategy`` (default III: Gaussian-weighted gradients,
     σ = 2).  Then ``T ← T^γ`` and ``R = L / T`` per channel, clipped to 0..255.  λ = 0.15,
     σ = 2, γ = 0.8 as the authors' code.  Their optional BM3D denoising step is not part of
@@ -67,10 +71,15 @@ class Lime(Layer):
         strategy: Literal["gaussian", "inverse", "ones"] = param(
             "gaussian", choice=True, doc="weight strategy: gaussian (III), inverse (II), ones (I)")
         eps: float = param(1e-3, gt=0, choice=True, doc="ε in the weights [choice: 1e-3]")
+        solver: Literal[SOLVERS] = param(
+            "cg", choice=True, doc="cg (multigrid-preconditioned CG) or direct (SuperLU) "
+                                   "[choice: cg; LOE within 2 % of direct, benchmarks/RESULTS.md]")
+        tol: float = param(TOLERANCE, gt=0, lt=1, choice=True,
+                           doc="CG's relative residual [choice: 1e-3]")
 
     @staticmethod
     def constants(params, context):
         return (float(params.lam), float(params.sigma), float(params.gamma), params.strategy,
-                float(params.eps))
+                float(params.eps), params.solver, float(params.tol))
 
     kernel = staticmethod(lime_kernel)
