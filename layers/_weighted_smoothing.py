@@ -62,36 +62,45 @@ TOLERANCE = 1e-3
 
 def solve(b: np.ndarray, wx: np.ndarray, wy: np.ndarray, lam: float, *,
           mu: np.ndarray | float = 1.0, gx: np.ndarray | None = None,
-          gy: np.ndarray | None = None, solver: str = "cg",
-          tol: float = TOLERANCE) -> np.ndarray:
+          gy: np.ndarray | None = None, solver: str = "cg", tol: float = TOLERANCE,
+          overwrite_weights: bool = False) -> np.ndarray:
     """Solve the system in the module docstring for an (H, W) image; returns (H, W) float64.
 
     ``solver`` is ``"cg"`` (multigrid-preconditioned CG to relative residual ``tol``) or
-    ``"direct"`` (SuperLU); see the module docstring.
+    ``"direct"`` (SuperLU); see the module docstring.  ``overwrite_weights`` lets CG scale
+    float64 ``wx``, ``wy`` in place, two image-sized arrays fewer.
     """
     if solver not in SOLVERS:
         raise ValueError(f"solver {solver!r}: give one of {', '.join(SOLVERS)}")
     if not 0.0 < tol < 1.0:
         raise ValueError(f"tol {tol!r}: give a relative residual between 0 and 1")
     if solver == "cg":
-        return _solve_cg(b, wx, wy, lam, mu, gx, gy, tol)
+        return _solve_cg(b, wx, wy, lam, mu, gx, gy, tol, overwrite_weights)
     return _solve_direct(b, wx, wy, lam, mu, gx, gy)
 
 
-def _solve_cg(b, wx, wy, lam, mu, gx, gy, tol) -> np.ndarray:
+def _scaled(weights: np.ndarray, lam: float, in_place: bool) -> np.ndarray:
+    if in_place and isinstance(weights, np.ndarray) and weights.dtype == np.float64 and \
+            weights.flags.c_contiguous and weights.flags.writeable:
+        weights *= lam
+        return weights
+    return np.multiply(weights, lam, dtype=np.float64)
+
+
+def _solve_cg(b, wx, wy, lam, mu, gx, gy, tol, overwrite_weights) -> np.ndarray:
     from ._multigrid import AggregationMultigrid, apply
     h, w = b.shape
     n = h * w
     b = np.asarray(b, np.float64)
     mu_a = np.ascontiguousarray(np.broadcast_to(np.asarray(mu, np.float64), (h, w)))
-    lwx = np.multiply(wx, lam, dtype=np.float64)
+    lwx = _scaled(wx, lam, overwrite_weights)
     lwx[:, -1] = 0.0                    # no edge past the last column / row
-    lwy = np.multiply(wy, lam, dtype=np.float64)
+    lwy = _scaled(wy, lam, overwrite_weights)
     lwy[-1, :] = 0.0
-    rhs = mu_a * b
+    rhs = b if np.ndim(mu) == 0 and mu == 1.0 else mu_a * b
     if gx is not None or gy is not None:
         zero = np.zeros((h, w))
-        rhs += divergence(lwx * (zero if gx is None else gx), lwy * (zero if gy is None else gy))
+        rhs = rhs + divergence(lwx * (zero if gx is None else gx), lwy * (zero if gy is None else gy))
     preconditioner = AggregationMultigrid(mu_a, lwx, lwy, sweeps=2, over=1.5)
     product = np.empty((h, w))
 

@@ -28,17 +28,27 @@ def structure_weights(t_hat: np.ndarray, strategy: str, sigma: float,
 def lime_enhance(rgb: np.ndarray, *, lam: float, sigma: float, gamma: float, strategy: str,
                  eps: float, solver: str = "cg",
                  tol: float = TOLERANCE) -> tuple[np.ndarray, np.ndarray]:
-    """Enhance a 0..255 RGB image; returns (enhanced RGB 0..255, refined illumination T)."""
-    image = np.asarray(rgb, np.float64) / 255.0
-    t_hat = image.max(axis=2)                                       # T̂ = max_c L^c
+    """Enhance a 0..255 RGB image; returns (enhanced RGB 0..255, refined illumination T).
+
+    Written to hold few image-sized arrays at once (4000 × 3000 in under 2 GB): the weights
+    are divided in place and handed to the solver to overwrite, the colour image is made
+    float only for the final division.
+    """
+    t_hat = np.asarray(rgb).max(axis=2).astype(np.float64) / 255.0  # T̂ = max_c L^c
     wx, wy = structure_weights(t_hat, strategy, sigma, eps)
     gx, gy = gradients(t_hat)
+    wx /= np.abs(gx) + eps
+    wy /= np.abs(gy) + eps
+    del gx, gy
     # the sped-up solver: (I + α Σ_d D_dᵀ Diag(W_d / (|∇_d T̂| + ε)) D_d) t = t̂
-    t = solve(t_hat, wx / (np.abs(gx) + eps), wy / (np.abs(gy) + eps), lam, solver=solver,
-              tol=tol)
+    t = solve(t_hat, wx, wy, lam, solver=solver, tol=tol, overwrite_weights=True)
+    del wx, wy
     t = np.clip(t, eps, 1.0) ** gamma                               # gamma correction of T
-    out = np.clip(image / t[..., None], 0.0, 1.0)                   # R = L / T (Retinex)
-    return (out * 255.0).astype(np.float32), t
+    out = np.asarray(rgb, np.float64) / 255.0
+    out /= t[..., None]                                             # R = L / T (Retinex)
+    np.clip(out, 0.0, 1.0, out=out)
+    out *= 255.0
+    return out.astype(np.float32), t
 
 
 def lime_kernel(rgb, enhanced, lam, sigma, gamma, strategy, eps, solver, tol):

@@ -6,11 +6,11 @@ on the dark astronaut photograph of the Table 4.2 section resized to 1280 × 960
 4000 × 3000, best of the runs after a warm-up.  Their LOE rows of Table 4.2 are in the
 section ``chapter4_02_table4_2_loe``, which scores every ``enhance_*.yaml`` graph.
 
-LIME's and BIMEF's smoothing are sparse direct solves (SuperLU) with one unknown per pixel
-(BIMEF at half resolution).  Their fill-in grows faster than the pixel count: a 4000 × 3000
-LIME solve would need far more memory than this machine has, so a size whose solve exceeds
-``MAX_DIRECT_UNKNOWNS`` is reported as not run rather than timed.  Tanaka's integration is
-a DCT Poisson solve and runs at any size.
+LIME's and BIMEF's smoothing have one unknown per pixel (BIMEF at half resolution),
+solved by multigrid-preconditioned CG (their graphs' default ``solver: cg``), which runs at
+4000 × 3000 in bounded memory.  A graph set to ``solver: direct`` (SuperLU) is not run at a
+size whose solve exceeds ``MAX_DIRECT_UNKNOWNS``: the fill-in grows faster than the pixel
+count.  Tanaka's integration is a DCT Poisson solve and runs at any size.
 """
 
 from __future__ import annotations
@@ -32,6 +32,15 @@ METHODS = {"CLAHE": "clahe", "HDR": "hdr", "LIME": "lime", "BIMEF": "bimef", "Ta
 #: unknowns of one sparse direct solve per pixel count: LIME full resolution, BIMEF half
 DIRECT_SOLVE_FRACTION = {"LIME": 1.0, "BIMEF": 0.25}
 MAX_DIRECT_UNKNOWNS = 1_500_000
+
+
+def _solver(graph) -> str | None:
+    """The ``solver`` parameter of the graph's enhancer node, if it has one."""
+    for node in graph.nodes.values():
+        solver = getattr(node.params, "solver", None)
+        if solver is not None:
+            return solver
+    return None
 
 
 def _timed(fn, *args, repeat: int) -> float:
@@ -58,7 +67,7 @@ def run(options) -> Section:
         for h, w in sizes:
             column = f"{w} × {h}, s"
             unknowns = DIRECT_SOLVE_FRACTION.get(label, 0.0) * h * w
-            if unknowns > MAX_DIRECT_UNKNOWNS:
+            if unknowns > MAX_DIRECT_UNKNOWNS and _solver(g) == "direct":
                 row[column] = None
                 row.setdefault("note", f"not run at {w} × {h}: a direct sparse solve of "
                                        f"{unknowns / 1e6:.0f} M unknowns")
