@@ -89,23 +89,13 @@ def gauss_seidel(x, b, wx, wy, dinv, forward):
 
 
 @njit(cache=True)
-def restricted_residual(x, b, mu, wx, wy, coarse):
-    """``coarse = Pᵀ (b − A x)``: the residual summed over each 2 × 2 aggregate."""
-    h, w = x.shape
+def restrict_difference(b, ax, coarse):
+    """``coarse = Pᵀ (b − ax)``: the residual summed over each 2 × 2 aggregate."""
+    h, w = b.shape
     coarse[...] = 0.0
     for i in range(h):
         for j in range(w):
-            c = x[i, j]
-            s = mu[i, j] * c
-            if j > 0:
-                s += wx[i, j - 1] * (c - x[i, j - 1])
-            if j < w - 1:
-                s += wx[i, j] * (c - x[i, j + 1])
-            if i > 0:
-                s += wy[i - 1, j] * (c - x[i - 1, j])
-            if i < h - 1:
-                s += wy[i, j] * (c - x[i + 1, j])
-            coarse[i >> 1, j >> 1] += b[i, j] - s
+            coarse[i >> 1, j >> 1] += b[i, j] - ax[i, j]
 
 
 @njit(cache=True)
@@ -172,6 +162,7 @@ class AggregationMultigrid:
         self.over = float(over)
         self.x = [np.empty(lv[0].shape) for lv in self.levels]     # reused work arrays
         self.b = [np.empty(lv[0].shape) for lv in self.levels]
+        self.ax = [np.empty(lv[0].shape) for lv in self.levels[:-1]]
 
     def vcycle(self, r: np.ndarray) -> np.ndarray:
         """``M⁻¹ r`` for an (H, W) residual; the result is a work array, copy to keep it."""
@@ -188,7 +179,8 @@ class AggregationMultigrid:
         x[...] = 0.0
         for _ in range(self.sweeps):
             gauss_seidel(x, b, wx, wy, dinv, True)
-        restricted_residual(x, b, mu, wx, wy, self.b[k + 1])
+        apply(x, mu, wx, wy, self.ax[k])
+        restrict_difference(b, self.ax[k], self.b[k + 1])
         interpolate_add(x, self._cycle(k + 1), self.over)
         for _ in range(self.sweeps):
             gauss_seidel(x, b, wx, wy, dinv, False)
