@@ -12,8 +12,8 @@ the same run.
 
 Yardsticks: TPM-shaped graphs get the plain-numpy and the hand-fused Numba
 versions (:mod:`loomgraph.benchmarks.tpm_numpy`, :mod:`loomgraph.benchmarks.tpm_fused`);
-dark adaptation gets OpenCV's CLAHE on the same images
-(:mod:`loomgraph.benchmarks.clahe`).  The thesis' MATLAB timings (MODELS.md §6) are the
+dark adaptation gets OpenCV's CLAHE and one ``cv2.LUT`` pass (the memory-speed floor) on
+the same images (:mod:`loomgraph.benchmarks.clahe`).  The thesis' MATLAB timings (MODELS.md §6) are the
 last column.
 """
 
@@ -122,8 +122,8 @@ def yardsticks_for(graph, context) -> dict[str, Callable[[np.ndarray], object]]:
         p = tpm_params(graph, context)
         return {"numpy": lambda f: tpm_numpy.run(f, p), "fused": lambda f: tpm_fused.run(f, p)}
     kinds = [node.layer.name for node in graph.nodes.values()]
-    if kinds == ["dark_adaptation"]:
-        return {"clahe": clahe.run}
+    if kinds in (["dark_adaptation"], ["dark_adaptation_u8"]):
+        return {"clahe": clahe.run, "lut": clahe.lut_pass}
     return {}
 
 

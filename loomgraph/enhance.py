@@ -27,6 +27,7 @@ import numpy as np
 
 from .errors import GraphFileError, InputError, LoomgraphError, ParameterError, did_you_mean
 from .media import IMAGE_EXTENSIONS, VIDEO_EXTENSIONS
+from .ports import to_element
 
 DEFAULT_METHOD = "dark_adaptation"
 OUTPUT = "enhanced"
@@ -102,9 +103,8 @@ def is_stateless(graph) -> bool:
 
 
 def to_uint8(values: np.ndarray) -> np.ndarray:
-    """Round and clip 0..255 values to uint8."""
-    a = np.asarray(values, np.float32)
-    return np.clip(np.floor(a + np.float32(0.5)), 0, 255).astype(np.uint8)
+    """Round and clip 0..255 values to uint8; a uint8 graph's output passes as it is."""
+    return to_element(np.asarray(values), np.dtype(np.uint8))
 
 
 def _run(graph, frames: np.ndarray, fps: float | None = None) -> np.ndarray:

@@ -19,7 +19,7 @@ from .errors import GraphFileError, ParameterError, PortError, RegistryError, di
 from .graph_types import INPUT_PORT, Edge, Node, PortRef
 from .graphfiles import graph_path
 from .layer import Context, Layer, LayerParams
-from .ports import Port
+from .ports import Port, type_mismatch
 from .registry import Registry, default_registry
 from .scheduler import execution_order
 from .shapes import check_shapes
@@ -180,7 +180,7 @@ def build_graph(doc: Document, registry: Registry) -> Graph:
         _check_name(doc, name, ("inputs", name), "input")
     for name in spec.outputs:
         _check_name(doc, name, ("outputs", name), "output")
-    inputs = {name: Port(kind) for name, kind in spec.inputs.items()}
+    inputs = {name: _input_port(doc, name, kind) for name, kind in spec.inputs.items()}
     nodes: dict[str, Node] = {}
     for name, nspec in spec.nodes.items():
         loc = ("nodes", name)
@@ -216,6 +216,14 @@ def _check_name(doc: Document, name: str, loc: Loc, what: str) -> None:
     '_' only, so '../x' or 'a/b' cannot escape or nest."""
     if not name.replace("_", "").isalnum():
         raise doc.error(f"{what} names use letters, digits and '_' only", loc)
+
+
+def _input_port(doc: Document, name: str, type_text: str) -> Port:
+    """The port of graph input ``name``, declared as ``frame``, ``rgb[u8]``, ..."""
+    try:
+        return Port(type_text)
+    except ValueError as exc:
+        raise doc.error(str(exc), ("inputs", name)) from None
 
 
 def _substitute(doc: Document, value: Any, graph_params: Mapping[str, Any], loc: Loc) -> Any:
@@ -285,12 +293,11 @@ def _resolve_edges(graph: Graph) -> None:
 
 
 def _check_kinds(graph: Graph, edge: Edge) -> None:
-    src_port = graph.port(edge.src)
+    """An edge joins ports of the same kind and element type (ports.type_mismatch)."""
     dst_port = graph.nodes[edge.dst.owner].layer.inputs[edge.dst.port]
-    if src_port.kind != dst_port.kind:
-        raise graph.document.error(
-            f"port kinds differ: {edge.src} is {src_port.describe()} but {edge.dst} expects "
-            f"{dst_port.describe()}; connect a port of kind {dst_port.kind!r}", edge.loc, PortError)
+    why = type_mismatch(graph.port(edge.src), str(edge.src), dst_port, str(edge.dst))
+    if why:
+        raise graph.document.error(why, edge.loc, PortError)
 
 
 def _resolve_outputs(graph: Graph) -> None:

@@ -19,6 +19,7 @@ import numpy as np
 from . import compiler, interpreter, media
 from .errors import InputError, ParameterError
 from .plan import build_plan
+from .ports import to_element
 from .result import Result
 
 if TYPE_CHECKING:
@@ -135,7 +136,9 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
         raise ParameterError(f"fps must be a positive number (got {fps})")
     source = source or getattr(frames, "name", None) or "array"
     size = tuple(size) if size else graph.size
-    stream = _block_stream(graph, frames, size, source, max(1, int(chunk)))
+    element = next(iter(graph.inputs.values())).dtype   # a [u8] input gets whole levels
+    stream = (to_element(block, element)
+              for block in _block_stream(graph, frames, size, source, max(1, int(chunk))))
     first = next(stream, None)
     if first is None:
         raise InputError(f"{source}: contains no frames")

@@ -10,7 +10,8 @@
     params:                      # graph-level constants, used as $name in nodes
       t_c: 10
     inputs:
-      luminance: frame           # input name: port kind
+      luminance: frame           # input name: port kind (frame, rgb, scalar, flag;
+                                 # frame[u8] / rgb[u8]: uint8 levels, see ports.py)
     nodes:
       photoreceptor:
         layer: photoreceptor     # a registered layer type
@@ -86,7 +87,7 @@ class GraphSpec(Strict):
     fps: float = Field(30.0, gt=0, le=100_000)
     size: tuple[int, int] | Literal["native"] = (96, 128)
     params: dict[str, Any] = Field(default_factory=dict)
-    inputs: dict[str, Literal["frame", "rgb", "scalar", "flag"]] = Field(min_length=1)
+    inputs: dict[str, str] = Field(min_length=1)   # name: port type (ports.parse_port_type)
     nodes: dict[str, NodeSpec] = Field(min_length=1)
     outputs: dict[str, str] = Field(default_factory=dict)
     roles: dict[Literal["alarm", "response"], str] | None = None

@@ -1,13 +1,14 @@
 """``loomgraph validate``: every error of a graph file (up to a cap), sorted by line.
 
 The loader stops at the first error.  To find the next one, the faulty entry is taken out
-of a copy of the document (a parameter, an input edge, a node, an output, a top-level key)
-and the file is loaded again.  Errors that only follow from an entry taken out — a
-consumer of a removed node, an input left unconnected by a removed or misspelt edge, the
-key a misspelt key meant now missing — are not reported; the node they are in is taken out
-silently as well (a missing top-level key ends the search).  So each reported error is
-one the user has to fix, and fixing them all leaves the file valid (or reveals errors the
-earlier ones hid, such as a cycle among nodes that did not load).
+of a copy of the document (a parameter, an input edge, a node, an output, a top-level key;
+a graph input's bad port type is replaced by its kind) and the file is loaded again.
+Errors that only follow from an entry taken out — a consumer of a removed node, an input
+left unconnected by a removed or misspelt edge, the key a misspelt key meant now missing,
+an edge from an input whose type was replaced — are not reported; the node they are in is
+taken out silently as well (a missing top-level key ends the search).  So each reported
+error is one the user has to fix, and fixing them all leaves the file valid (or reveals
+errors the earlier ones hid, such as a cycle among nodes that did not load).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import copy
 import re
 
 from .errors import GraphFileError
+from .ports import KINDS
 from .yamlfile import Document, parse_loc, read_yaml
 
 MAX_ERRORS = 20
@@ -28,6 +30,7 @@ class _Repair:
         self.removed_nodes: set[str] = set()
         self.cut: set[tuple[str, str]] = set()   # (node, input port) edges taken out
         self.emptied: set[tuple] = set()         # mappings a key was taken out of
+        self.retyped: set[str] = set()           # graph inputs whose bad port type was replaced
 
     def nodes(self) -> dict:
         nodes = self.data.get("nodes") if isinstance(self.data, dict) else None
@@ -46,12 +49,23 @@ class _Repair:
         named = re.search(r"no node or graph input named '([^']+)'", msg)
         if named and named.group(1) in self.removed_nodes:
             return True
+        edge = re.match(r"port (?:kinds|element types) differ: (\w+) is ", msg)
+        if edge and edge.group(1) in self.retyped:
+            return True                  # an edge from an input whose type was replaced
         loc = parse_loc(err.key)
         if len(loc) == 3 and loc[0] == "nodes" and loc[2] == "inputs" and "not connected" in msg:
             # a misspelt port name, or an edge taken out, leaves an input unconnected
             return any(node == loc[1] for node, _ in self.cut)
         # a misspelt key, taken out, leaves the key it meant missing
         return msg.startswith("missing required") and loc[:-1] in self.emptied
+
+    def retype_input(self, name: str) -> bool:
+        """Replace a graph input's bad port type (``rgb[u16]``) by its kind, or ``frame``:
+        the graph needs its inputs, so the entry cannot simply go."""
+        kind = str(self.data["inputs"][name]).partition("[")[0].strip()
+        self.data["inputs"][name] = kind if kind in KINDS else "frame"
+        self.retyped.add(name)
+        return True
 
     def take_out(self, loc: tuple) -> bool:
         """Take the faulty entry at ``loc`` out of the document; False if nothing can go."""
@@ -69,6 +83,9 @@ class _Repair:
                     self.cut.add((name, loc[3]))
                 return True
             return self.remove_node(name)
+        if head == "inputs" and len(loc) == 2 and isinstance(data.get("inputs"), dict) \
+                and loc[1] in data["inputs"] and loc[1] not in self.retyped:
+            return self.retype_input(loc[1])
         if head in ("outputs", "params") and len(loc) >= 2 and isinstance(data.get(head), dict) \
                 and loc[1] in data[head]:
             del data[head][loc[1]]

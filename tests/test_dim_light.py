@@ -35,6 +35,17 @@ def r3(channel, n, scale):
 
 # --------------------------------------------------------------------------- dark adaptation
 
+# graphs/dark_adaptation.yaml with the float32 layer (rgb ports) instead of the uint8 one
+FLOAT_DARK_ADAPTATION = """
+loomgraph: 1
+name: dark_adaptation_float
+size: native
+inputs: {rgb: rgb}
+nodes:
+  dark_adaptation: {layer: dark_adaptation, inputs: {rgb: rgb}}
+outputs: {enhanced: dark_adaptation.enhanced}
+"""
+
 
 def test_dark_adaptation_matches_the_formulas_exactly_in_colour():
     rng = np.random.default_rng(0)
@@ -56,10 +67,12 @@ def test_dark_adaptation_matches_the_formulas_in_grey_to_rounding():
 def test_lookup_table_and_float_paths_agree():
     rng = np.random.default_rng(2)
     img = rng.integers(0, 256, (40, 30, 3)).astype(np.uint8)
-    g = graph("dark_adaptation")
+    u8 = graph("dark_adaptation").run(img[None]).outputs["enhanced"]   # uint8 tables
+    g = loomgraph.loads(FLOAT_DARK_ADAPTATION)                         # the float32 layer
     lut = g.run(img[None], size=img.shape[:2]).outputs["enhanced"]
     flt = g.with_params({"dark_adaptation.lookup": False}).run(img[None], size=img.shape[:2])
     np.testing.assert_array_equal(lut, flt.outputs["enhanced"])
+    np.testing.assert_array_equal(u8, lut)
     grey = rng.integers(0, 256, (3, 24, 32)).astype(np.float32)
     d = graph("dlmce")
     a = d.run(grey, fps=FPS, size=(24, 32), probes=["dark_adaptation.l_o"])

@@ -55,6 +55,9 @@ def run(args) -> int:
                                      yardsticks=not args.no_yardsticks, log=console.info))
     print(f"machine: {suite.machine()}; numba threads: {cores}")
     print(suite.table(results, cores, markdown=args.markdown))
+    from loomgraph.benchmarks.enhancer_floor import summary
+    for line in filter(None, map(summary, results)):
+        print(line)
     print("×numpy, ×other: their time / the graph's (> 1: the graph is faster); graph/fused: the "
           "graph's time / the hand-fused loop's (the framework's overhead); ×thesis: the thesis' "
           "MATLAB ms per frame / the graph's.")
