@@ -167,7 +167,7 @@ def _apply_remove(state: EditState, edit: RemoveEdit) -> None:
         if out_port in edit.rewire:
             target = edge_parts(edit.rewire[out_port])
         else:
-            same = [p for p in own_inputs if layer.inputs[p].kind == out_decl.kind]
+            same = [p for p in own_inputs if layer.inputs[p].type_name == out_decl.type_name]
             if len(same) == 1:
                 target = own_inputs[same[0]]
             elif len(same) > 1:

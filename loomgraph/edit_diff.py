@@ -27,7 +27,7 @@ def canonical(graph: Graph) -> dict[str, Any]:
             "params": node.params.model_dump(mode="json"),
             "inputs": {p: (str(e.src), e.delay) for p, e in sorted(node.inputs.items())},
         }
-    return {"fps": graph.fps, "size": graph.size, "inputs": {k: p.kind for k, p in graph.inputs.items()},
+    return {"fps": graph.fps, "size": graph.size, "inputs": {k: p.type_name for k, p in graph.inputs.items()},
             "nodes": nodes, "outputs": {k: str(v) for k, v in graph.outputs.items()}}
 
 

@@ -24,7 +24,7 @@ def _size(size) -> str:
 
 def graph_repr(graph) -> str:
     delays = sum(1 for e in graph.edges if e.delay)
-    inputs = ", ".join(f"{k}: {p.kind}" for k, p in graph.inputs.items())
+    inputs = ", ".join(f"{k}: {p.type_name}" for k, p in graph.inputs.items())
     return (f"<Graph {graph.name!r}: {len(graph.nodes)} nodes, inputs ({inputs}), outputs "
             f"({_names(graph.outputs)}), {delays} delay edge{'s' if delays != 1 else ''}, "
             f"{_size(graph.size)} at {graph.fps:g} fps, from {_short_path(graph.file)}>")

@@ -60,7 +60,7 @@ def draw_graph(graph):
     boxes = {}
     for name, (x, y) in pos.items():
         if name in graph.inputs:
-            text, style, colour = f"{name}\n(input, {graph.inputs[name].kind})", "round,pad=0.3", "#d8ecd8"
+            text, style, colour = f"{name}\n(input, {graph.inputs[name].type_name})", "round,pad=0.3", "#d8ecd8"
         elif name.startswith("out:"):
             out = name[4:]
             text, style, colour = f"{out}\n(output)", "round,pad=0.3", "#f3e1c7"

@@ -1,10 +1,10 @@
 """Random valid graphs over the registered layers, for the property tests.
 
 A graph is built node by node: each new node is a registered layer whose required inputs can
-all be fed, by port kind, from the graph input or from an earlier node; every edge gets a
-random delay (mostly 0, sometimes 1-3, rarely a very deep one up to the schema's cap); some
-inputs are rewired afterwards to a *later* node through a delay >= 1, which makes legal
-cycles.  Parameters are drawn within each layer's pydantic bounds.
+all be fed, by port type (kind and element type), from the graph input or from an earlier
+node; every edge gets a random delay (mostly 0, sometimes 1-3, rarely a very deep one up to
+the schema's cap); some inputs are rewired afterwards to a *later* node through a delay >= 1,
+which makes legal cycles.  Parameters are drawn within each layer's pydantic bounds.
 
 Layers whose kernels are plain-Python library calls (OpenCV, scipy solvers, mahotas) are left
 out: they are slow per frame and force the interpreted executor anyway, so they cannot test
@@ -95,19 +95,21 @@ delay = st.one_of(st.just(0), st.just(0), st.just(0), st.integers(1, 3),
 @st.composite
 def random_graph(draw, max_nodes=5):
     """(YAML text, input kind) of one random valid graph."""
-    input_kind = draw(st.sampled_from(["frame", "frame", "frame", "rgb"]))
-    available = [("in", input_kind)]              # (reference, kind) of every port so far
+    input_type = draw(st.sampled_from(["frame", "frame", "frame", "rgb", "rgb[u8]"]))
+    input_kind = input_type.partition("[")[0]
+    available = [("in", input_type)]              # (reference, port type) of every port so far
     nodes = {}
     n_nodes = draw(st.integers(1, max_nodes))
     for i in range(n_nodes):
         kinds = {k for _, k in available}
         usable = [n for n in NUMBA_LAYERS
-                  if all(p.kind in kinds or p.optional for p in REGISTRY.get(n).inputs.values())]
+                  if all(p.type_name in kinds or p.optional
+                         for p in REGISTRY.get(n).inputs.values())]
         name = draw(st.sampled_from(usable))
         layer = REGISTRY.get(name)
         inputs = {}
         for port, decl in layer.inputs.items():
-            sources = [ref for ref, kind in available if kind == decl.kind]
+            sources = [ref for ref, kind in available if kind == decl.type_name]
             if not sources or (decl.optional and draw(st.booleans())):
                 continue
             src = draw(st.sampled_from(sources))
@@ -116,13 +118,14 @@ def random_graph(draw, max_nodes=5):
         node = f"n{i}"
         nodes[node] = {"layer": name, "params": draw(layer_params(layer)), "inputs": inputs,
                        "_layer": layer}
-        available += [(f"{node}.{p}", decl.kind) for p, decl in layer.outputs.items()]
+        available += [(f"{node}.{p}", decl.type_name) for p, decl in layer.outputs.items()]
     # legal cycles: some inputs read a later (or the same) node one or more frames back
     for node, spec in nodes.items():
         i = int(node[1:])
         for port, decl in spec["_layer"].inputs.items():
             later = [ref for ref, kind in available
-                     if kind == decl.kind and ref != "in" and int(ref.split(".")[0][1:]) >= i]
+                     if kind == decl.type_name and ref != "in"
+                     and int(ref.split(".")[0][1:]) >= i]
             if later and draw(st.integers(0, 5)) == 0:
                 spec["inputs"][port] = {"from": draw(st.sampled_from(later)),
                                         "delay": draw(st.integers(1, 3))}
@@ -131,7 +134,7 @@ def random_graph(draw, max_nodes=5):
     outputs = {ref.replace(".", "_"): ref for ref, kind in available
                if ref != "in" and kind in ("scalar", "flag")}
     doc = {"loomgraph": 1, "name": "random", "fps": 30, "size": "native",
-           "inputs": {"in": input_kind}, "nodes": nodes, "outputs": outputs}
+           "inputs": {"in": input_type}, "nodes": nodes, "outputs": outputs}
     return json.dumps(doc, indent=1), input_kind
 
 
