@@ -46,13 +46,15 @@ class _Repair:
     def follows(self, err: GraphFileError) -> bool:
         """Whether ``err`` only follows from an entry already taken out."""
         msg = err.bare_message
+        loc = parse_loc(err.key)
         named = re.search(r"no node or graph input named '([^']+)'", msg)
         if named and named.group(1) in self.removed_nodes:
             return True
+        if loc == ("nodes",) and self.removed_nodes and not self.nodes():
+            return True                  # every node was taken out: nothing more to check
         edge = re.match(r"port (?:kinds|element types) differ: (\w+) is ", msg)
         if edge and edge.group(1) in self.retyped:
             return True                  # an edge from an input whose type was replaced
-        loc = parse_loc(err.key)
         if len(loc) == 3 and loc[0] == "nodes" and loc[2] == "inputs" and "not connected" in msg:
             # a misspelt port name, or an edge taken out, leaves an input unconnected
             return any(node == loc[1] for node, _ in self.cut)

@@ -98,3 +98,8 @@ def test_a_u8_input_gets_whole_levels_and_float_ports_take_any_frames():
     np.testing.assert_array_equal(to_element(frames, np.uint8), [[0, 0, 1, 255, 255]])
     raw = np.arange(5, dtype=np.uint8)
     assert to_element(raw, np.uint8) is raw and to_element(frames, np.float32) is frames
+
+
+def test_validate_reports_a_mismatch_once_even_when_it_empties_the_graph():
+    errors = collect_errors(parse_yaml(graph_text("rgb", "dark_adaptation_u8"), "mix.yaml"), _build)
+    assert [e.key for e in errors] == ["nodes.enhance.inputs.rgb"]
