@@ -89,3 +89,16 @@ def test_bench_errors_are_one_line(capsys):
     assert main(["bench", "no_such_graph"]) == 2
     err = capsys.readouterr().err
     assert err.count("loomgraph: error:") == 2 and "Traceback" not in err
+
+
+def test_dark_adaptation_bench_prints_the_lut_and_clahe_times_and_ratios(capsys):
+    image = suite.dim_photograph((40, 60))
+    assert np.array_equal(clahe.lut_pass(image[None])[0], image)     # one identity LUT pass
+    status = main(["bench", "dark_adaptation", "--size", "40x60", "--frames", "2",
+                   "--repeat", "1"])
+    out = capsys.readouterr().out
+    assert status == 0
+    line = next(line for line in out.splitlines() if "graph/LUT" in line)
+    assert line.startswith("dark_adaptation 40x60: graph ")
+    for part in ("one cv2.LUT pass", "CLAHE", "CLAHE/graph", "target <= 2.5", "target >= 3"):
+        assert part in line

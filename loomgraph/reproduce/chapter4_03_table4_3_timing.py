@@ -3,7 +3,8 @@
 Timed end to end through the graph engine, as ``loomgraph enhance`` runs it: a uint8 RGB
 array in, the enhanced uint8 RGB array out (``loomgraph.enhance.enhance_image`` with
 ``graphs/dark_adaptation.yaml``), best of three runs after a warm-up run that compiles the
-kernel; and the layer's kernel alone on the same image (float32 in, float32 out).  The
+kernel; and the layer's kernel alone on the same image (``dark_adaptation_u8``: uint8 in,
+uint8 out).  The
 baseline methods' times belong to their own sections.
 """
 
@@ -26,13 +27,13 @@ THESIS_OTHERS = {"CLAHE": 6.160, "HDR": 8.231, "LIME": 4.769, "BIMEF": 5.294, "T
 
 
 def kernel_time(image: np.ndarray, repeat: int) -> float:
-    from loomgraph.layers.dark_adaptation import DarkAdaptation
     node = graph("dark_adaptation").nodes["dark_adaptation"]
-    constants = DarkAdaptation.constants(node.params, None)
-    src = image.astype(np.float32)
-    dst = np.empty_like(src)
-    DarkAdaptation.kernel(src, dst, *constants)
-    _, best = timed(DarkAdaptation.kernel, src, dst, *constants, repeat=repeat)
+    layer = node.layer                  # dark_adaptation_u8: uint8 in, uint8 out
+    constants = layer.constants(node.params, None)
+    src = np.ascontiguousarray(image, dtype=layer.inputs["rgb"].dtype)
+    dst = np.empty(src.shape, layer.outputs["enhanced"].dtype)
+    layer.kernel(src, dst, *constants)
+    _, best = timed(layer.kernel, src, dst, *constants, repeat=repeat)
     return best
 
 
@@ -60,8 +61,8 @@ def run(options) -> Section:
         "4000 × 3000); " + ", ".join(f"{k} {v}" for k, v in THESIS_OTHERS.items()) + " s.",
         "",
         f"**Measured:** {mean:.3f} s per image (mean over the two sizes), through the graph "
-        "engine; the 256-entry lookup table makes the kernel itself a few passes over the "
-        "pixels.",
+        "engine; the kernel makes two passes over the image's bytes (the channels' "
+        "statistics, then one 256-entry table per channel).",
         "",
         markdown_table(rows),
     ]
