@@ -136,6 +136,17 @@ _DOC_STEPS = """
 """
 
 
+class ColourExponents(LayerParams):
+    """The power-law exponents of the three colour channels (eq. 4.2a–c)."""
+
+    n_r: float = param(0.6, gt=0, le=4, doc="power-law exponent n_R of the red channel (4.2a)")
+    n_g: float = param(0.5, gt=0, le=4, doc="power-law exponent n_G of the green channel (4.2b)")
+    n_b: float = param(0.4, gt=0, le=4, doc="power-law exponent n_B of the blue channel (4.2c)")
+
+    def exponents(self) -> np.ndarray:
+        return np.array([self.n_r, self.n_g, self.n_b], np.float64)
+
+
 class DarkAdaptation(Layer):
     __doc__ = """R3 dark adaptation of a colour image (thesis eq. 4.1–4.5; MODELS.md R3).
 """ + _DOC_STEPS + """
@@ -147,18 +158,14 @@ class DarkAdaptation(Layer):
     inputs = {"rgb": Port("rgb", "colour image, 0..255 per channel")}
     outputs = {"enhanced": Port("rgb", "dark-adapted image, 0..out_scale per channel")}
 
-    class Params(LayerParams):
-        n_r: float = param(0.6, gt=0, le=4, doc="power-law exponent n_R of the red channel (4.2a)")
-        n_g: float = param(0.5, gt=0, le=4, doc="power-law exponent n_G of the green channel (4.2b)")
-        n_b: float = param(0.4, gt=0, le=4, doc="power-law exponent n_B of the blue channel (4.2c)")
+    class Params(ColourExponents):
         out_scale: float = param(255.0, gt=0, doc="output = out_scale · I' (255: grey levels)")
         quantize: bool = param(True, doc="round the output to whole levels (uint8 RGB output)")
         lookup: bool = param(True, doc="use the exact 256-entry table for whole-level input")
 
     @staticmethod
     def constants(params, context):
-        exponents = np.array([params.n_r, params.n_g, params.n_b], np.float64)
-        return (exponents, float(params.out_scale), bool(params.quantize), bool(params.lookup))
+        return (params.exponents(), float(params.out_scale), bool(params.quantize), bool(params.lookup))
 
     kernel = dark_adaptation_rgb_kernel
 

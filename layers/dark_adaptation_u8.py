@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from loomgraph import Layer, LayerParams, Port, param
+from loomgraph import Layer, Port
 
-from .dark_adaptation import _DOC_STEPS, channel_plan
+from .dark_adaptation import _DOC_STEPS, ColourExponents, channel_plan
 
 LEVELS = 256
 
@@ -74,13 +74,10 @@ class DarkAdaptationU8(Layer):
     inputs = {"rgb": Port("rgb[u8]", "colour image, whole levels 0..255")}
     outputs = {"enhanced": Port("rgb[u8]", "dark-adapted image, levels 0..255")}
 
-    class Params(LayerParams):
-        n_r: float = param(0.6, gt=0, le=4, doc="power-law exponent n_R of the red channel (4.2a)")
-        n_g: float = param(0.5, gt=0, le=4, doc="power-law exponent n_G of the green channel (4.2b)")
-        n_b: float = param(0.4, gt=0, le=4, doc="power-law exponent n_B of the blue channel (4.2c)")
+    Params = ColourExponents
 
     @staticmethod
     def constants(params, context):
-        return (np.array([params.n_r, params.n_g, params.n_b], np.float64),)
+        return (params.exponents(),)
 
     kernel = dark_adaptation_u8_kernel
