@@ -20,6 +20,7 @@ from . import compiler, interpreter, media
 from .budget import RunBudget, out_of_memory
 from .errors import InputError, ParameterError
 from .plan import build_plan
+from .ports import to_element
 from .rings import memory_limit
 from .result import Result
 
@@ -141,6 +142,8 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
     source = source or getattr(frames, "name", None) or "array"
     size = tuple(size) if size else graph.size
     chunk = max(1, int(chunk))
+    # a [u8] input gets whole levels (a graph without one input fails in _block_stream)
+    element = next((port.dtype for port in graph.inputs.values()), np.float32)
     if total is None:
         total = getattr(frames, "n_frames", None)
         if total is None and isinstance(frames, np.ndarray):
@@ -158,7 +161,8 @@ def run(graph: Graph, frames: Iterable[np.ndarray] | np.ndarray, fps: float | No
         if bound is not None:
             budget = _budget(graph, fps, bound, records, chunk, raw_shape, exact or total)
             budget.check(exact or total, exact=bool(exact))
-        stream = _block_stream(graph, frames, size, source, chunk)
+        stream = (to_element(block, element)
+                  for block in _block_stream(graph, frames, size, source, chunk))
         first = next(stream, None)
         if first is None:
             raise InputError(f"{source}: contains no frames")
