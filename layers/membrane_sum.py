@@ -2,19 +2,38 @@
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from loomgraph import Layer, Port
+from loomgraph.layer import RowPass
+
+from ._stencil import row_abs_sum
+
+
+@njit(cache=True, nogil=True)
+def membrane_sum_rows(y0, y1, part, x, mp):
+    # Σ |X| in float64: each row summed (_stencil.row_abs_sum), the rows in order.
+    scratch = np.empty(x.shape[1], np.float64)
+    for y in range(y0, y1):
+        part[y, 0] = row_abs_sum(x[y], scratch)
+
+
+@njit(cache=True, nogil=True)
+def membrane_sum_finish(part, x, mp):
+    total = 0.0
+    for y in range(part.shape[0] - 1):
+        total += part[y, 0]
+    mp[0] = total
 
 
 @njit(cache=True, nogil=True)
 def membrane_sum_kernel(x, mp):
-    total = 0.0
-    h, w = x.shape
-    for y in range(h):
-        for c in range(w):
-            total += abs(x[y, c])
-    mp[0] = total
+    """The whole frame: the row pass over all rows, then the finish."""
+    h = x.shape[0]
+    part = np.empty((h + 1, 1), np.float64)
+    membrane_sum_rows(0, h, part, x, mp)
+    membrane_sum_finish(part, x, mp)
 
 
 class MembraneSum(Layer):
@@ -29,3 +48,5 @@ class MembraneSum(Layer):
     outputs = {"mp": Port("scalar", "membrane potential MP = Σ|X|")}
 
     kernel = membrane_sum_kernel
+    rows = (RowPass(membrane_sum_rows, finish=membrane_sum_finish),)
+    row_partials = 1

@@ -6,14 +6,23 @@ import numpy as np
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.layer import RowPass
+
+
+@njit(cache=True, nogil=True)
+def scale_rows(y0, y1, part, x, y, gain):
+    w = x.shape[1]
+    for r in range(y0, y1):
+        src, out = x[r], y[r]
+        for c in range(w):
+            out[c] = gain * src[c]
 
 
 @njit(cache=True, nogil=True)
 def scale_kernel(x, y, gain):
-    h, w = x.shape
-    for r in range(h):
-        for c in range(w):
-            y[r, c] = gain * x[r, c]
+    """The whole frame: the row pass over all rows."""
+    h = x.shape[0]
+    scale_rows(0, h, np.empty((h + 1, 1), np.float64), x, y, gain)
 
 
 class Scale(Layer):
@@ -35,3 +44,4 @@ class Scale(Layer):
         return (np.float32(params.gain),)
 
     kernel = scale_kernel
+    rows = (RowPass(scale_rows),)

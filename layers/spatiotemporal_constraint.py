@@ -6,50 +6,139 @@ import numpy as np
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.layer import RowPass
+
+from ._stencil import row_sum
+
+
+# The row form: pass 1 leaves P = |L̃(t) − L̃(t−1)| in p_o and each row's Σ L̃(t) in
+# part[y, 0]; its finish puts T_p in part[H, 0].  Pass 2 finds each row's max P̂ (part[y, 1]),
+# its finish max P̂ (part[H, 1]); pass 3 writes P_o = P̂ / max P̂.  The whole-frame kernel runs
+# the same passes over all rows.
+
+@njit(cache=True, nogil=True)
+def _taps(t, taps, warm_start):
+    """Taps of L̃(t) and of L̃(t − 1): only frames of the clip with ``warm_start``."""
+    if warm_start:
+        return min(taps, t + 1), min(taps, t)
+    return taps, taps
 
 
 @njit(cache=True, nogil=True)
-def spatiotemporal_constraint_kernel(l_o, p_o, t, weights, a, warm_start):
-    # l_o: (n_f + 2, H, W), newest first.  L̃(t) uses l_o[0 .. n_f], L̃(t−1) uses l_o[1 .. n_f+1].
-    taps = weights.shape[0]
-    now = taps
-    prev = taps
-    if warm_start:  # only frames at or after the clip's first frame take part
-        now = min(taps, t + 1)
-        prev = min(taps, t)
+def _low_pass(l_o, y, first, count, weights, acc):
+    """acc = Σ_{k<count} w_k · L_o(t − first − k) on row y, in float64, k in order."""
+    w = acc.shape[0]
+    for x in range(w):
+        acc[x] = 0.0
+    for k in range(count):
+        wk = weights[k]
+        src = l_o[k + first, y]
+        for x in range(w):
+            acc[x] += wk * src[x]
+
+
+@njit(cache=True, nogil=True)
+def constraint_change_rows(y0, y1, part, l_o, p_o, t, weights, a, warm_start):
+    now, prev = _taps(t, weights.shape[0], warm_start)
     norm_now = 0.0
     for k in range(now):
         norm_now += weights[k]
     norm_prev = 0.0
     for k in range(prev):
         norm_prev += weights[k]
+    w = p_o.shape[1]
+    filtered = np.empty(w, np.float64)
+    past = np.empty(w, np.float64)
+    scratch = np.empty(w, np.float64)
+    for y in range(y0, y1):
+        _low_pass(l_o, y, 0, now, weights, filtered)
+        for x in range(w):
+            filtered[x] = filtered[x] / norm_now          # L̃(t) (5.6–5.8)
+        part[y, 0] = row_sum(filtered, scratch)
+        out = p_o[y]
+        if prev > 0:
+            _low_pass(l_o, y, 1, prev, weights, past)
+            for x in range(w):
+                out[x] = abs(filtered[x] - past[x] / norm_prev)   # P (5.5)
+        else:
+            for x in range(w):
+                out[x] = 0.0
+
+
+@njit(cache=True, nogil=True)
+def constraint_threshold(part, l_o, p_o, t, weights, a, warm_start):
     h, w = p_o.shape
     total = 0.0
     for y in range(h):
-        for x in range(w):
-            acc = 0.0
-            for k in range(now):
-                acc += weights[k] * l_o[k, y, x]
-            filtered = acc / norm_now
-            total += filtered
-            change = 0.0
-            if prev > 0:
-                acc = 0.0
-                for k in range(prev):
-                    acc += weights[k] * l_o[k + 1, y, x]
-                change = abs(filtered - acc / norm_prev)
-            p_o[y, x] = change                     # P, kept here until the frame mean is known
-    threshold = a * total / (h * w)                # T_p(t) = a · mean L̃(t)
+        total += part[y, 0]
+    part[h, 0] = a * total / (h * w)                   # T_p(t) = a · mean L̃(t) (5.10)
+
+
+@njit(cache=True, nogil=True)
+def constraint_peak_rows(y0, y1, part, l_o, p_o, t, weights, a, warm_start):
+    h, w = p_o.shape
+    threshold = part[h, 0]
+    zero = np.float32(0.0)
+    for y in range(y0, y1):
+        row = p_o[y]
+        m0 = m1 = m2 = m3 = zero                       # P̂ ≥ 0: four running maxima
+        full = w - w % 4
+        for x in range(0, full, 4):
+            v0, v1, v2, v3 = row[x], row[x + 1], row[x + 2], row[x + 3]
+            v0 = v0 if v0 > threshold else zero
+            v1 = v1 if v1 > threshold else zero
+            v2 = v2 if v2 > threshold else zero
+            v3 = v3 if v3 > threshold else zero
+            m0 = v0 if v0 > m0 else m0
+            m1 = v1 if v1 > m1 else m1
+            m2 = v2 if v2 > m2 else m2
+            m3 = v3 if v3 > m3 else m3
+        for x in range(full, w):
+            v = row[x] if row[x] > threshold else zero
+            m0 = v if v > m0 else m0
+        m0 = m0 if m0 > m1 else m1
+        m2 = m2 if m2 > m3 else m3
+        part[y, 1] = m0 if m0 > m2 else m2
+
+
+@njit(cache=True, nogil=True)
+def constraint_peak(part, l_o, p_o, t, weights, a, warm_start):
+    h = p_o.shape[0]
     peak = 0.0
     for y in range(h):
-        for x in range(w):
-            v = p_o[y, x] if p_o[y, x] > threshold else 0.0
-            p_o[y, x] = v
-            if v > peak:
-                peak = v
-    for y in range(h):
-        for x in range(w):
-            p_o[y, x] = p_o[y, x] / peak if peak > 0.0 else 0.0
+        if part[y, 1] > peak:
+            peak = part[y, 1]
+    part[h, 1] = peak                                   # max P̂ (5.11)
+
+
+@njit(cache=True, nogil=True)
+def constraint_normalise_rows(y0, y1, part, l_o, p_o, t, weights, a, warm_start):
+    h, w = p_o.shape
+    threshold = part[h, 0]
+    peak = part[h, 1]
+    for y in range(y0, y1):
+        row = p_o[y]
+        if peak > 0.0:
+            for x in range(w):
+                v = row[x] if row[x] > threshold else 0.0   # P̂ (5.9)
+                row[x] = v / peak                           # P_o (5.11)
+        else:
+            for x in range(w):
+                row[x] = 0.0
+
+
+@njit(cache=True, nogil=True)
+def spatiotemporal_constraint_kernel(l_o, p_o, t, weights, a, warm_start):
+    """The whole frame: the three passes over all rows, each followed by its finish.
+
+    l_o: (n_f + 2, H, W), newest first; L̃(t) uses l_o[0 .. n_f], L̃(t−1) l_o[1 .. n_f+1]."""
+    h = p_o.shape[0]
+    part = np.empty((h + 1, 2), np.float64)
+    constraint_change_rows(0, h, part, l_o, p_o, t, weights, a, warm_start)
+    constraint_threshold(part, l_o, p_o, t, weights, a, warm_start)
+    constraint_peak_rows(0, h, part, l_o, p_o, t, weights, a, warm_start)
+    constraint_peak(part, l_o, p_o, t, weights, a, warm_start)
+    constraint_normalise_rows(0, h, part, l_o, p_o, t, weights, a, warm_start)
 
 
 class SpatiotemporalConstraint(Layer):
@@ -90,3 +179,7 @@ class SpatiotemporalConstraint(Layer):
         return (np.exp(-k / params.sigma), float(params.a), bool(params.warm_start))
 
     kernel = spatiotemporal_constraint_kernel
+    rows = (RowPass(constraint_change_rows, finish=constraint_threshold),
+            RowPass(constraint_peak_rows, finish=constraint_peak),
+            RowPass(constraint_normalise_rows))
+    row_partials = 2

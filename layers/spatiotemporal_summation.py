@@ -6,19 +6,32 @@ import numpy as np
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.layer import RowPass
 
-from ._stencil import RING8, correlate3x3
+from ._stencil import RING8, correlate3x3_rows
+
+
+@njit(cache=True, nogil=True)
+def spatiotemporal_summation_rows(y0, y1, part, e, e_past, i_past, s, fired, weights, threshold):
+    # E_N(t − k) = E(t − k) ⊛ RING8 (5.13–5.14): e_past comes through a delay edge, so
+    # it is complete before the frame starts and the stencil needs no rows of this frame
+    correlate3x3_rows(e_past, weights, s, y0, y1)
+    w = e.shape[1]
+    one, zero = np.float32(1.0), np.float32(0.0)
+    for y in range(y0, y1):
+        er, ir, sr, fr = e[y], i_past[y], s[y], fired[y]
+        for x in range(w):
+            v = er[x] + sr[x] - ir[x]              # S_k (5.15)
+            sr[x] = v
+            fr[x] = one if v > threshold else zero   # Ŝ_k (5.16)
 
 
 @njit(cache=True, nogil=True)
 def spatiotemporal_summation_kernel(e, e_past, i_past, s, fired, weights, threshold):
-    correlate3x3(e_past, weights, s)               # E_N(t − k) = E(t − k) ⊛ RING8 (5.13–5.14)
-    h, w = e.shape
-    for y in range(h):
-        for x in range(w):
-            v = e[y, x] + s[y, x] - i_past[y, x]   # S_k (5.15)
-            s[y, x] = v
-            fired[y, x] = 1.0 if v > threshold else 0.0   # Ŝ_k (5.16)
+    """The whole frame: the row pass over all rows."""
+    h = e.shape[0]
+    spatiotemporal_summation_rows(0, h, np.empty((h + 1, 1), np.float64), e, e_past, i_past,
+                                  s, fired, weights, threshold)
 
 
 class SpatiotemporalSummation(Layer):
@@ -45,3 +58,4 @@ class SpatiotemporalSummation(Layer):
         return (RING8, np.float32(params.threshold))
 
     kernel = spatiotemporal_summation_kernel
+    rows = (RowPass(spatiotemporal_summation_rows),)

@@ -2,20 +2,35 @@
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
+from loomgraph.layer import RowPass
+
+
+@njit(cache=True, nogil=True)
+def temporal_mean_rows(y0, y1, part, p_o, e):
+    # float64 sums over the m frames, oldest last, as a row at a time (vectorised across x)
+    m, h, w = p_o.shape
+    acc = np.empty(w, np.float64)
+    for y in range(y0, y1):
+        for x in range(w):
+            acc[x] = 0.0
+        for k in range(m):
+            src = p_o[k, y]
+            for x in range(w):
+                acc[x] += src[x]
+        out = e[y]
+        for x in range(w):
+            out[x] = acc[x] / m
 
 
 @njit(cache=True, nogil=True)
 def temporal_mean_kernel(p_o, e):
-    m, h, w = p_o.shape
-    for y in range(h):
-        for x in range(w):
-            acc = 0.0
-            for k in range(m):
-                acc += p_o[k, y, x]
-            e[y, x] = acc / m
+    """The whole frame: the row pass over all rows."""
+    h = e.shape[0]
+    temporal_mean_rows(0, h, np.empty((h + 1, 1), np.float64), p_o, e)
 
 
 class TemporalMean(Layer):
@@ -36,3 +51,4 @@ class TemporalMean(Layer):
                        doc="number of frames averaged (5.12)")
 
     kernel = temporal_mean_kernel
+    rows = (RowPass(temporal_mean_rows),)

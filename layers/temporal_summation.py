@@ -2,17 +2,27 @@
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from loomgraph import Layer, Port
+from loomgraph.layer import RowPass
+
+
+@njit(cache=True, nogil=True)
+def temporal_summation_rows(y0, y1, part, s1, s2, s3, m):
+    w = m.shape[1]
+    for y in range(y0, y1):
+        a, b, c, out = s1[y], s2[y], s3[y], m[y]
+        for x in range(w):
+            out[x] = (a[x] + b[x] + c[x]) / 3.0
 
 
 @njit(cache=True, nogil=True)
 def temporal_summation_kernel(s1, s2, s3, m):
-    h, w = m.shape
-    for y in range(h):
-        for x in range(w):
-            m[y, x] = (s1[y, x] + s2[y, x] + s3[y, x]) / 3.0
+    """The whole frame: the row pass over all rows."""
+    h = m.shape[0]
+    temporal_summation_rows(0, h, np.empty((h + 1, 1), np.float64), s1, s2, s3, m)
 
 
 class TemporalSummation(Layer):
@@ -27,3 +37,4 @@ class TemporalSummation(Layer):
     outputs = {"m": Port("frame", "motion cues M ∈ [0, 1]")}
 
     kernel = temporal_summation_kernel
+    rows = (RowPass(temporal_summation_rows),)

@@ -25,7 +25,11 @@ VARIANTS = {"photoreceptor": [{"n_p": 1}, {"n_p": 2}, {"n_p": 5}],
             "summation": [{"rectify": False, "w_i": 0.3}],
             "competition": [{"mode": "sum"}, {"c_min_floor": 1e9}],
             "lateral_inhibition": [{"weights": "w8"}, {"weights": "mean9"}],
-            "feed_forward_inhibition": [{"enabled": False}]}
+            "feed_forward_inhibition": [{"enabled": False}],
+            # warm_start with t = 5 < n_f + 1 taps, and the plain low-pass
+            "spatiotemporal_constraint": [{"n_f": 6}, {"warm_start": False}, {"n_f": 0}],
+            "temporal_mean": [{"m": 1}, {"m": 5}],
+            "scale": [{"gain": 255.0}]}
 
 
 def noisy_looming(size, frames=20):
