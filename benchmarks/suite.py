@@ -12,9 +12,20 @@ the same run.
 
 Yardsticks: TPM-shaped graphs get the plain-numpy and the hand-fused Numba
 versions (:mod:`loomgraph.benchmarks.tpm_numpy`, :mod:`loomgraph.benchmarks.tpm_fused`);
-dark adaptation gets OpenCV's CLAHE on the same images
+the dim-light model gets its hand-fused Numba version
+(:mod:`loomgraph.benchmarks.dim_light_fused`); every other grey graph gets TPM itself,
+run through ``Graph.run`` on the same frames, so that ``graph/tpm`` compares two graphs
+on one input in one run; dark adaptation gets OpenCV's CLAHE on the same images
 (:mod:`loomgraph.benchmarks.clahe`).  The thesis' MATLAB timings (MODELS.md §6) are the
 last column.
+
+Every grey graph gets the same default input, ``stimulus:panning``: like frames of a
+video after grey conversion and resizing, its grey levels are fractional.  The time of
+some layers depends on that (R3's exact 256-entry table applies to whole levels only, so
+on fractional levels it evaluates its power law at every pixel), and a bench on other
+frames than the user's would time another path.  A built-in stimulus is cycled to the
+requested length; a video or array file is run as it is, at most ``--frames`` of it, and
+the table gives the frames that really ran.
 """
 
 from __future__ import annotations
@@ -28,7 +39,8 @@ import numpy as np
 
 from loomgraph.errors import ParameterError
 
-from . import clahe, tpm_fused, tpm_numpy
+from . import clahe, dim_light_fused, tpm_fused, tpm_numpy
+from .dim_light_params import dim_light_params, is_dim_light
 from .tpm_params import is_tpm, tpm_params
 
 # The thesis' MATLAB timings on a 1.8 GHz i5 laptop (MODELS.md §6; Tables 3.4, 5.3, 4.3), in
@@ -37,8 +49,6 @@ THESIS_MS = {"tpm": (3.6, "TPM, Table 3.4", (96, 128)),
              "dlmce": (11.6, "DLMCE, Table 5.3", (96, 128)),
              "dim_light_lgmd": (11.6, "DLMCE alone, Table 5.3", (96, 128)),
              "dark_adaptation": (1182.0, "mean of 1280×960 and 4000×3000, Table 4.3", None)}
-DEFAULT_INPUTS = {"dim_light_lgmd": "stimulus:dim_looming:photons=50",
-                  "dlmce": "stimulus:dim_looming:photons=50"}
 DEFAULT_SIZES = {"dark_adaptation": (3000, 4000)}
 NUMPY_MAX_FRAMES = 300       # the numpy yardstick is slow: it runs on at most this many
 
@@ -85,13 +95,16 @@ def _cycle(frames: np.ndarray, n: int) -> np.ndarray:
 
 
 def clip_for(graph, size: tuple[int, int], n: int, spec: str | None) -> np.ndarray:
-    """The benchmark input: (n, H, W) float32 for grey graphs, (n, H, W, 3) uint8 for colour."""
+    """The benchmark input: (n, H, W) float32 for grey graphs, (n, H, W, 3) uint8 for colour.
+
+    A stimulus (or the colour photograph) is repeated to ``n`` frames; a file gives at most
+    ``n`` of its own frames, never repeated (so fewer than ``n`` for a shorter clip)."""
     from loomgraph.inputs import open_input
     from loomgraph.media import preprocess
     kind = next(iter(graph.inputs.values())).kind
     if kind == "rgb" and spec is None:
         return np.broadcast_to(dim_photograph(size), (n, *size, 3))
-    spec = spec or DEFAULT_INPUTS.get(graph.name, "stimulus:panning")
+    spec = spec or "stimulus:panning"
     if spec.startswith("stimulus:") and ":frames=" not in spec and "panning" in spec:
         spec = spec + (",frames=" if spec.count(":") >= 2 else ":frames=") + str(min(n, 300))
     source = open_input(spec, size, graph.fps)
@@ -104,7 +117,7 @@ def clip_for(graph, size: tuple[int, int], n: int, spec: str | None) -> np.ndarr
     clip = np.stack(frames)
     if kind == "rgb":
         clip = np.clip(clip + 0.5, 0, 255).astype(np.uint8)
-    return _cycle(clip, n)
+    return _cycle(clip, n) if spec.startswith("stimulus:") else np.ascontiguousarray(clip)
 
 
 def dim_photograph(size: tuple[int, int]) -> np.ndarray:
@@ -116,7 +129,8 @@ def dim_photograph(size: tuple[int, int]) -> np.ndarray:
     return (image.astype(np.float32) * 0.25).astype(np.uint8)
 
 
-def yardsticks_for(graph, context) -> dict[str, Callable[[np.ndarray], object]]:
+def yardsticks_for(graph, context, parallel: bool | None = None
+                   ) -> dict[str, Callable[[np.ndarray], object]]:
     """The other implementations of the graph's model, each a function of the frames."""
     if is_tpm(graph):
         p = tpm_params(graph, context)
@@ -124,7 +138,22 @@ def yardsticks_for(graph, context) -> dict[str, Callable[[np.ndarray], object]]:
     kinds = [node.layer.name for node in graph.nodes.values()]
     if kinds == ["dark_adaptation"]:
         return {"clahe": clahe.run}
-    return {}
+    found = {}
+    if is_dim_light(graph):
+        p = dim_light_params(graph, context)
+        found["fused"] = lambda f: dim_light_fused.run(f, p)
+    if next(iter(graph.inputs.values())).kind == "frame":
+        found["tpm"] = tpm_reference(context, parallel)
+    return found
+
+
+def tpm_reference(context, parallel: bool | None) -> Callable[[np.ndarray], object]:
+    """TPM (graphs/tpm.yaml) through ``Graph.run``, as the user calls it, on given frames."""
+    from loomgraph import load
+    from loomgraph.graphfiles import bundled
+    tpm = load(bundled("tpm"))
+    size = (context.height, context.width)
+    return lambda f: tpm.run(f, fps=context.fps, size=size, parallel=parallel)
 
 
 def measure(graph, *, size: tuple[int, int] | None = None, frames: int | None = None,
@@ -136,16 +165,20 @@ def measure(graph, *, size: tuple[int, int] | None = None, frames: int | None = 
     if n < 1 or repeat < 1:
         raise ParameterError("--frames and --repeat must be at least 1")
     clip = clip_for(graph, size, n, spec)
+    n = len(clip)                        # a file may hold fewer frames than asked for
     context = graph.context(fps=graph.fps, size=size)
-    others = yardsticks_for(graph, context) if yardsticks else {}
+    others = yardsticks_for(graph, context, parallel) if yardsticks else {}
     if log:
         log(f"  {graph.name} {size[0]}x{size[1]}: warming up (compiling) the graph"
             + (f" and {', '.join(others)}" if others else ""))
     first = graph.run(clip[:min(n, 3)], fps=graph.fps, size=size, parallel=parallel)
     first_parallel = bool(getattr(first, "parallel", False))
     del first
-    for run in others.values():
-        run(clip[:min(n, 3)])
+    tpm_parallel = False
+    for name, run in others.items():
+        done = run(clip[:min(n, 3)])
+        if name == "tpm":
+            tpm_parallel = bool(getattr(done, "parallel", False))
     best = float("inf")
     best_other = {name: float("inf") for name in others}
     single = _single_threaded(graph, first_parallel)
@@ -160,7 +193,8 @@ def measure(graph, *, size: tuple[int, int] | None = None, frames: int | None = 
                 f"timing {', '.join(others)}")
         for name, run in others.items():
             part = clip[:NUMPY_MAX_FRAMES] if name == "numpy" else clip
-            clock = time.thread_time if name in SINGLE_THREADED else time.perf_counter
+            alone = name in SINGLE_THREADED or (name == "tpm" and not tpm_parallel)
+            clock = time.thread_time if alone else time.perf_counter
             start = clock()
             run(part)
             best_other[name] = min(best_other[name], (clock() - start) / len(part))
@@ -190,7 +224,8 @@ def default_frames(size: tuple[int, int]) -> int:
 
 
 COLUMNS = ("graph", "size", "frames", "cores", "fps", "ms/frame", "numpy ms", "×numpy",
-           "fused ms", "graph/fused", "other ms", "×other", "thesis ms", "×thesis")
+           "fused ms", "graph/fused", "tpm ms", "graph/tpm", "other ms", "×other", "thesis ms",
+           "×thesis")
 
 
 def row(m: Measurement, cores: int) -> list[str]:
@@ -199,12 +234,16 @@ def row(m: Measurement, cores: int) -> list[str]:
 
     numpy_ms = m.yardsticks.get("numpy")
     fused_ms = m.yardsticks.get("fused")
-    other = next(((k, v) for k, v in m.yardsticks.items() if k not in ("numpy", "fused")), None)
+    tpm_ms = m.yardsticks.get("tpm")
+    other = next(((k, v) for k, v in m.yardsticks.items() if k not in ("numpy", "fused", "tpm")),
+                 None)
     fused_ratio = None if fused_ms is None else m.ms / (fused_ms * 1e3)
+    tpm_ratio = None if tpm_ms is None else m.ms / (tpm_ms * 1e3)
     return [m.graph, f"{m.size[0]}x{m.size[1]}", str(m.frames), str(cores if m.parallel else 1),
             f"{m.fps:.1f}", f"{m.ms:.4f}",
             num(None if numpy_ms is None else numpy_ms * 1e3, ".4f"), num(m.ratio("numpy"), ".1f"),
             num(None if fused_ms is None else fused_ms * 1e3, ".4f"), num(fused_ratio, ".2f"),
+            num(None if tpm_ms is None else tpm_ms * 1e3, ".4f"), num(tpm_ratio, ".2f"),
             "—" if other is None else f"{other[0]} {other[1] * 1e3:.2f}",
             "—" if other is None else f"{m.ratio(other[0]):.2f}",
             num(m.thesis_ms, ".1f"), num(None if m.thesis_ms is None else m.thesis_ms / m.ms, ".0f")]

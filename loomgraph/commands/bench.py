@@ -17,10 +17,10 @@ def register(subparsers) -> None:
     p.add_argument("--size", help="frame size HxW (default: the graph's; 3000x4000 for "
                    "dark_adaptation)")
     p.add_argument("--frames", type=int, help="frames per timed run (default: about 5e7 pixels, "
-                   "10..2000)")
+                   "10..2000; a stimulus is repeated to this length, a file gives at most this "
+                   "many of its frames)")
     p.add_argument("--input", help="input clip: video, .npy, or stimulus:NAME[:k=v,...] (default: "
-                   "stimulus:panning; dim-light graphs: stimulus:dim_looming:photons=50; colour "
-                   "graphs: a dimmed photograph)")
+                   "stimulus:panning, for every grey graph; colour graphs: a dimmed photograph)")
     p.add_argument("--repeat", type=int, default=5, help="timed runs; the best counts (default 5)")
     p.add_argument("--serial", action="store_true", help="one core only (no parallel loops)")
     p.add_argument("--no-yardsticks", action="store_true", help="time the graphs only")
@@ -55,7 +55,8 @@ def run(args) -> int:
                                      yardsticks=not args.no_yardsticks, log=console.info))
     print(f"machine: {suite.machine()}; numba threads: {cores}")
     print(suite.table(results, cores, markdown=args.markdown))
-    print("×numpy, ×other: their time / the graph's (> 1: the graph is faster); graph/fused: the "
-          "graph's time / the hand-fused loop's (the framework's overhead); ×thesis: the thesis' "
-          "MATLAB ms per frame / the graph's.")
+    print("frames: the frames of each timed run. ×numpy, ×other: their time / the graph's (> 1: "
+          "the graph is faster); graph/fused: the graph's time / the hand-fused loop's (the "
+          "framework's overhead); graph/tpm: the graph's time / TPM's through Graph.run on the "
+          "same frames; ×thesis: the thesis' MATLAB ms per frame / the graph's.")
     return 0
