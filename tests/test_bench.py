@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 import loomgraph
-from loomgraph.benchmarks import clahe, suite, tpm_fused, tpm_numpy
+from loomgraph.benchmarks import clahe, dim_light_fused, suite, tpm_fused, tpm_numpy
+from loomgraph.benchmarks.dim_light_params import dim_light_params, is_dim_light
 from loomgraph.benchmarks.tpm_params import is_tpm, tpm_params
 from loomgraph.cli import main
 from loomgraph.stimuli import generate
@@ -45,6 +46,27 @@ def test_yardsticks_compute_the_graphs_numbers(clip, name, overrides):
         assert np.all(diff <= bound), (key, diff.max())
 
 
+@pytest.mark.parametrize("overrides", [
+    {}, {"constraint.warm_start": False, "constraint.n_f": 5}, {"excitation.m": 1},
+    {"s_m.rectify": True, "ffi.threshold": 1.0, "nmp.activation": "sigmoid"},
+    {"dark_adaptation.lookup": False, "p_m.gain": 100.0, "alarm.n_sp": 2}])
+def test_dim_light_yardstick_computes_the_graphs_numbers(clip, overrides):
+    graph = loomgraph.load(GRAPHS / "dim_light_lgmd.yaml").with_params(overrides)
+    # fractional levels (R3's power law) and whole ones (its 256-entry table)
+    for frames in (clip, np.floor(clip)):
+        result = graph.run(frames, fps=graph.fps, size=(24, 32))
+        fused = dim_light_fused.run(frames, dim_light_params(graph, graph.context(size=(24, 32))))
+        for key in dim_light_fused.OUTPUTS:
+            np.testing.assert_array_equal(fused[key], result.outputs[key], err_msg=key)
+        assert result.outputs["mp"].max() > 0          # the clip moves: the cells respond
+
+
+def test_only_dim_light_shaped_graphs_get_the_dim_light_yardstick():
+    assert is_dim_light(loomgraph.load(GRAPHS / "dim_light_lgmd.yaml"))
+    for name in ("dlmce", "tpm", "rind_bramwell"):
+        assert not is_dim_light(loomgraph.load(GRAPHS / f"{name}.yaml"))
+
+
 def test_only_tpm_shaped_graphs_get_the_tpm_yardsticks():
     assert is_tpm(loomgraph.load(GRAPHS / "tpm.yaml"))
     assert not is_tpm(loomgraph.load(GRAPHS / "tpm_no_denoise.yaml"))
@@ -82,6 +104,38 @@ def test_bench_markdown_and_a_graph_without_yardsticks(capsys):
     assert status == 0
     row = next(line for line in out.splitlines() if line.startswith("| rind_bramwell"))
     assert row.count("—") >= 6          # no yardsticks, and no thesis figure at 24 × 32
+
+
+def test_bench_gives_dim_light_both_ratios(capsys):
+    status = main(["bench", "dim_light_lgmd", "--size", "24x32", "--frames", "8", "--repeat", "1",
+                   "--serial", "--markdown"])
+    out = capsys.readouterr().out
+    assert status == 0
+    lines = out.splitlines()
+    header = [c.strip() for c in next(line for line in lines if line.startswith("| graph"))
+              .strip("|").split("|")]
+    cells = [c.strip() for c in next(line for line in lines if line.startswith("| dim_light"))
+             .strip("|").split("|")]
+    row = dict(zip(header, cells))
+    assert float(row["graph/fused"]) > 0 and float(row["graph/tpm"]) > 0
+    assert float(row["fused ms"]) > 0 and float(row["tpm ms"]) > 0
+
+
+def test_bench_input_file_reports_the_frames_it_ran(tmp_path, capsys):
+    clip = tmp_path / "clip.npy"
+    np.save(clip, generate("looming", {"approach_frames": 9, "leading_frames": 2}, size=(24, 32)))
+    n = len(np.load(clip))
+    status = main(["bench", "tpm", "--input", str(clip), "--repeat", "1", "--serial",
+                   "--no-yardsticks"])
+    out = capsys.readouterr().out
+    assert status == 0
+    cells = next(line for line in out.splitlines() if line.startswith("tpm ")).split()
+    assert cells[2] == str(n) and n < suite.default_frames((96, 128))
+    status = main(["bench", "tpm", "--input", str(clip), "--frames", "5", "--repeat", "1",
+                   "--serial", "--no-yardsticks"])
+    cells = next(line for line in capsys.readouterr().out.splitlines()
+                 if line.startswith("tpm ")).split()
+    assert status == 0 and cells[2] == "5"
 
 
 def test_bench_errors_are_one_line(capsys):
