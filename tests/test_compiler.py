@@ -239,16 +239,19 @@ def test_a_pipeline_never_splits_a_layer_or_a_short_feedback_edge():
     assert len(holding) == 2
     split = [0 if k <= holding[0] else 1 for k in range(len(steps))]
     assert not parallel._stage_valid(plan, steps, split)      # denoise's two passes apart
-    # echo (stage 1) feeds mix (stage 0) back: one frame is too short, two are enough
+    # echo (stage 1) feeds mix (stage 0) back: one frame is too short, two are enough.
+    # Unfused, each layer is one step (fused, the three row forms would be one step).
     for delay, valid in ((1, False), (2, True)):
         graph = loomgraph.loads(FEEDBACK.replace("DELAY", str(delay)))
         plan = build_plan(graph, graph.context(fps=30, size=(24, 32)), {"out": "echo.y"})
-        steps = fusion.plan_steps(plan)
+        steps = fusion.plan_steps(plan, fuse=False)
+        assert len(steps) == 3
         stages = [0] * (len(steps) - 1) + [1]
         assert parallel._stage_valid(plan, steps, stages) == valid
     frames = noisy_looming((24, 32))
     serial = run_plan(graph, frames, (24, 32), parallel=False)
-    piped = run_plan(graph, frames, (24, 32), strategy=parallel.Strategy("pipeline", 2, stages))
+    piped = run_plan(graph, frames, (24, 32), fuse=False,
+                     strategy=parallel.Strategy("pipeline", 2, stages))
     for port, values in serial.items():
         assert np.array_equal(piped[port], values), port
 
