@@ -22,8 +22,6 @@ between frames would change the model's structure, not the framework's overhead.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
@@ -35,6 +33,7 @@ from loomgraph.layers.spatiotemporal_constraint import (constraint_change_rows, 
                                                          constraint_threshold)
 
 from .dim_light_params import DimLightParams
+from .lobula import lgmd_outputs
 
 OUTPUTS = ("nmp", "spike", "alarm", "mp", "ffi")
 
@@ -114,17 +113,8 @@ def run_dim_light(frames, n, out_scale, quantize, use_lut, lp_weights, a, warm_s
             mp += row_abs_sum(lr, wide)
             ffi_total += row_abs_sum(pm_old[y], wide)
         # B3 (6.23), B7 (6.26), B5 (6.24), B6 (6.25)
-        mp_out[t] = mp
-        nmp = 1.0 / (1.0 + math.exp(-mp / nmp_scale)) if sigmoid else 1.0 - math.exp(-mp / nmp_scale)
-        nmp_out[t] = nmp
-        ffi = ffi_total / n_cell
-        ffi_out[t] = ffi
-        spike = nmp > spike_threshold and not (ffi_enabled and ffi > ffi_threshold)
-        spike_out[t] = spike
-        count = 0
-        for k in range(max(0, t - n_ts + 1), t + 1):
-            count += spike_out[k]
-        alarm_out[t] = count >= n_sp
+        lgmd_outputs(t, mp, ffi_total, sigmoid, nmp_scale, spike_threshold, n_sp, n_ts, n_cell,
+                     ffi_threshold, ffi_enabled, mp_out, nmp_out, ffi_out, spike_out, alarm_out)
         pm_now, pm_old = pm_old, pm_now
 
 

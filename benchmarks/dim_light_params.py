@@ -14,6 +14,8 @@ import numpy as np
 
 from loomgraph.errors import ParameterError
 
+from .lobula import has_shape
+
 LAYERS = {"dark_adaptation": "dark_adaptation_grey", "constraint": "spatiotemporal_constraint",
           "excitation": "temporal_mean", "summation_1": "spatiotemporal_summation",
           "summation_2": "spatiotemporal_summation", "summation_3": "spatiotemporal_summation",
@@ -62,13 +64,7 @@ class DimLightParams:
 
 def is_dim_light(graph) -> bool:
     """True if the graph has the dim-light model's nodes, layers and edges."""
-    if set(graph.nodes) != set(LAYERS) or len(graph.inputs) != 1:
-        return False
-    if any(graph.nodes[n].layer.name != kind for n, kind in LAYERS.items()):
-        return False
-    edges = {(e.dst.owner, e.dst.port): (str(e.src), e.delay) for e in graph.edges
-             if e.dst.owner != "dark_adaptation"}
-    return edges == WIRING
+    return has_shape(graph, LAYERS, WIRING, "dark_adaptation")
 
 
 def dim_light_params(graph, context) -> DimLightParams:

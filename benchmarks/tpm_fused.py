@@ -27,6 +27,7 @@ from numba import njit
 from loomgraph.layers._stencil import correlate3x3_rows, row_abs_sum, row_max, row_sum
 
 from .tpm_params import TPMParams
+from .lobula import lgmd_outputs
 
 OUTPUTS = ("nmp", "spike", "alarm", "mp", "ss_on", "ss_off", "ffi")
 
@@ -127,17 +128,8 @@ def run_tpm(frames, weights, mean9, delta_c, t_c, ring, w_i, rectify, lam, mode,
             mp = max(c_max - w_min * c_min, 0.0)
         else:                                           # competition (3.22)
             mp = c_max - c_min if c_min <= c_min_floor else c_max / c_min - 1.0
-        mp_out[t] = mp
-        nmp = 1.0 / (1.0 + math.exp(-mp / nmp_scale)) if sigmoid else 1.0 - math.exp(-mp / nmp_scale)
-        nmp_out[t] = nmp
-        ffi = ffi_total / n_cell
-        ffi_out[t] = ffi
-        spike = nmp > spike_threshold and not (ffi_enabled and ffi > ffi_threshold)
-        spike_out[t] = spike
-        count = 0
-        for k in range(max(0, t - n_ts + 1), t + 1):
-            count += spike_out[k]
-        alarm_out[t] = count >= n_sp
+        lgmd_outputs(t, mp, ffi_total, sigmoid, nmp_scale, spike_threshold, n_sp, n_ts, n_cell,
+                     ffi_threshold, ffi_enabled, mp_out, nmp_out, ffi_out, spike_out, alarm_out)
         p_now, p_old = p_old, p_now
         d_on_now, d_on_old = d_on_old, d_on_now
         d_off_now, d_off_old = d_off_old, d_off_now

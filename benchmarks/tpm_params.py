@@ -13,6 +13,8 @@ import numpy as np
 
 from loomgraph.errors import ParameterError
 
+from .lobula import has_shape
+
 TPM_NODES = ("photoreceptor", "on_off", "denoise_on", "denoise_off", "lateral_on",
              "lateral_off", "sum_on", "sum_off", "compress_on", "compress_off", "competition",
              "nmp", "ffi", "spiking", "alarm")
@@ -64,13 +66,7 @@ WIRING = {("on_off", "p"): ("photoreceptor.p", 0),
 
 def is_tpm(graph) -> bool:
     """True if the graph has TPM's nodes, layers and edges (the yardsticks' topology)."""
-    if set(graph.nodes) != set(LAYERS) or len(graph.inputs) != 1:
-        return False
-    if any(graph.nodes[n].layer.name != kind for n, kind in LAYERS.items()):
-        return False
-    edges = {(e.dst.owner, e.dst.port): (str(e.src), e.delay) for e in graph.edges
-             if e.dst.owner != "photoreceptor"}
-    return edges == WIRING
+    return has_shape(graph, LAYERS, WIRING, "photoreceptor")
 
 
 def tpm_params(graph, context) -> TPMParams:

@@ -8,7 +8,7 @@ from numba import njit
 from loomgraph import Layer, LayerParams, Port, param
 from loomgraph.layer import RowPass
 
-from ._stencil import row_sum
+from ._stencil import row_max, row_sum
 
 
 # The row form: pass 1 leaves P = |L̃(t) − L̃(t−1)| in p_o and each row's Σ L̃(t) in
@@ -76,29 +76,12 @@ def constraint_threshold(part, l_o, p_o, t, weights, a, warm_start):
 
 @njit(cache=True, nogil=True)
 def constraint_peak_rows(y0, y1, part, l_o, p_o, t, weights, a, warm_start):
-    h, w = p_o.shape
+    # P ≥ 0, so the row's max P̂ is its max P where that passes T_p, else 0
+    h = p_o.shape[0]
     threshold = part[h, 0]
-    zero = np.float32(0.0)
     for y in range(y0, y1):
-        row = p_o[y]
-        m0 = m1 = m2 = m3 = zero                       # P̂ ≥ 0: four running maxima
-        full = w - w % 4
-        for x in range(0, full, 4):
-            v0, v1, v2, v3 = row[x], row[x + 1], row[x + 2], row[x + 3]
-            v0 = v0 if v0 > threshold else zero
-            v1 = v1 if v1 > threshold else zero
-            v2 = v2 if v2 > threshold else zero
-            v3 = v3 if v3 > threshold else zero
-            m0 = v0 if v0 > m0 else m0
-            m1 = v1 if v1 > m1 else m1
-            m2 = v2 if v2 > m2 else m2
-            m3 = v3 if v3 > m3 else m3
-        for x in range(full, w):
-            v = row[x] if row[x] > threshold else zero
-            m0 = v if v > m0 else m0
-        m0 = m0 if m0 > m1 else m1
-        m2 = m2 if m2 > m3 else m3
-        part[y, 1] = m0 if m0 > m2 else m2
+        peak = row_max(p_o[y])
+        part[y, 1] = peak if peak > threshold else 0.0
 
 
 @njit(cache=True, nogil=True)
