@@ -14,7 +14,7 @@ import numpy as np
 
 from loomgraph.errors import ParameterError
 
-from .lobula import has_shape
+from .lobula import LGMDParams, constants_of, has_shape, require_shape
 
 LAYERS = {"dark_adaptation": "dark_adaptation_grey", "constraint": "spatiotemporal_constraint",
           "excitation": "temporal_mean", "summation_1": "spatiotemporal_summation",
@@ -37,7 +37,7 @@ WIRING = {("constraint", "l_o"): ("dark_adaptation.l_o", 0),
 
 
 @dataclass(frozen=True)
-class DimLightParams:
+class DimLightParams(LGMDParams):
     n: float                 # R3 exponent, and its output scale, rounding and lookup table
     out_scale: float
     quantize: bool
@@ -52,14 +52,6 @@ class DimLightParams:
     w8: np.ndarray           # D2's kernel
     w_i: np.float32
     rectify: bool
-    sigmoid: bool
-    nmp_scale: float
-    spike_threshold: float
-    n_sp: int
-    n_ts: int
-    n_cell: float
-    ffi_threshold: float
-    ffi_enabled: bool
 
 
 def is_dim_light(graph) -> bool:
@@ -69,13 +61,9 @@ def is_dim_light(graph) -> bool:
 
 def dim_light_params(graph, context) -> DimLightParams:
     """Parameters of a dim-light graph bound to ``context`` (fps, size)."""
-    if not is_dim_light(graph):
-        raise ParameterError(f"graph {graph.name!r} is not shaped as dim_light_lgmd; the "
-                             f"dim-light yardstick needs the nodes {', '.join(LAYERS)}")
+    require_shape(graph, LAYERS, WIRING, "dark_adaptation", "dim_light_lgmd")
 
-    def const(name):
-        node = graph.nodes[name]
-        return node.layer.constants(node.params, context)
+    const = constants_of(graph, context)
 
     if len({graph.nodes[f"summation_{k}"].params for k in (1, 2, 3)}) != 1:
         raise ParameterError(f"graph {graph.name!r}: summation_1..3 have different parameters; "

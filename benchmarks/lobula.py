@@ -4,8 +4,23 @@ scalar layers B3, B7, B5 and B6 on one frame's sums (thesis 3.23–3.28, 6.23–
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from numba import njit
+
+
+@dataclass(frozen=True)
+class LGMDParams:
+    """The LGMD cell's scalar layers: B3 (NMP), B5 (spiking), B6 (alarm), B7 (FFI)."""
+
+    sigmoid: bool
+    nmp_scale: float         # β · n_cell (or C_sig · n_cell)
+    spike_threshold: float
+    n_sp: int
+    n_ts: int
+    n_cell: float
+    ffi_threshold: float
+    ffi_enabled: bool
 
 
 def has_shape(graph, layers: dict, wiring: dict, entry: str) -> bool:
@@ -18,6 +33,22 @@ def has_shape(graph, layers: dict, wiring: dict, entry: str) -> bool:
     edges = {(e.dst.owner, e.dst.port): (str(e.src), e.delay) for e in graph.edges
              if e.dst.owner != entry}
     return edges == wiring
+
+
+def require_shape(graph, layers: dict, wiring: dict, entry: str, model: str) -> None:
+    """Raise ParameterError unless :func:`has_shape`; ``model`` names the yardsticks' model."""
+    from loomgraph.errors import ParameterError
+    if not has_shape(graph, layers, wiring, entry):
+        raise ParameterError(f"graph {graph.name!r} is not {model}-shaped; the {model} yardsticks "
+                             f"need the nodes {', '.join(layers)}")
+
+
+def constants_of(graph, context):
+    """``const(node)``: the kernel constants of a node of ``graph`` bound to ``context``."""
+    def const(name):
+        node = graph.nodes[name]
+        return node.layer.constants(node.params, context)
+    return const
 
 
 @njit(cache=True, nogil=True)

@@ -13,15 +13,11 @@ import numpy as np
 
 from loomgraph.errors import ParameterError
 
-from .lobula import has_shape
-
-TPM_NODES = ("photoreceptor", "on_off", "denoise_on", "denoise_off", "lateral_on",
-             "lateral_off", "sum_on", "sum_off", "compress_on", "compress_off", "competition",
-             "nmp", "ffi", "spiking", "alarm")
+from .lobula import LGMDParams, constants_of, has_shape, require_shape
 
 
 @dataclass(frozen=True)
-class TPMParams:
+class TPMParams(LGMDParams):
     weights: np.ndarray      # photoreceptor p_k / Σ p_k, float32
     mean9: np.ndarray        # the D layer's 3×3 average
     delta_c: np.float32
@@ -33,14 +29,6 @@ class TPMParams:
     mode: int                # competition 0, sum 1, subtractive 2 (layers/competition.py)
     c_min_floor: float
     w_min: float
-    sigmoid: bool
-    nmp_scale: float         # β · n_cell (or C_sig · n_cell)
-    spike_threshold: float
-    n_sp: int
-    n_ts: int
-    n_cell: float
-    ffi_threshold: float
-    ffi_enabled: bool
 
 
 LAYERS = {"photoreceptor": "photoreceptor", "on_off": "on_off", "denoise_on": "denoise",
@@ -71,13 +59,9 @@ def is_tpm(graph) -> bool:
 
 def tpm_params(graph, context) -> TPMParams:
     """Parameters of a TPM graph bound to ``context`` (fps, size)."""
-    if not is_tpm(graph):
-        raise ParameterError(f"graph {graph.name!r} is not TPM-shaped; the TPM yardsticks need "
-                             f"the nodes {', '.join(TPM_NODES)}")
+    require_shape(graph, LAYERS, WIRING, "photoreceptor", "TPM")
 
-    def const(name):
-        node = graph.nodes[name]
-        return node.layer.constants(node.params, context)
+    const = constants_of(graph, context)
 
     for a, b in (("denoise_on", "denoise_off"), ("lateral_on", "lateral_off"),
                  ("sum_on", "sum_off"), ("compress_on", "compress_off")):
