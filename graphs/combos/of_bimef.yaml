@@ -16,7 +16,7 @@ inputs:
 nodes:
   enhance:                  # BIMEF
     layer: bimef
-    params: {mu: 0.5, a: -0.3293, b: 1.1258, lam: 0.5, window: 5, sharpness: 0.001, dark: 0.5, k_max: 7.0}
+    params: {mu: 0.5, a: -0.3293, b: 1.1258, lam: 0.5, window: 5, sharpness: 0.001, dark: 0.5, k_max: 7.0, solver: cg, tol: 0.001}
     inputs:
       rgb: rgb
   grey:                     # the enhanced frame's luma

@@ -16,7 +16,7 @@ inputs:
 nodes:
   enhance:                  # LIME
     layer: lime
-    params: {lam: 0.15, sigma: 2.0, gamma: 0.8, strategy: gaussian, eps: 0.001}
+    params: {lam: 0.15, sigma: 2.0, gamma: 0.8, strategy: gaussian, eps: 0.001, solver: cg, tol: 0.001}
     inputs:
       rgb: rgb
   grey:                     # the enhanced frame's luma
