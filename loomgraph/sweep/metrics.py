@@ -31,6 +31,9 @@ import numpy as np
 
 from ..metrics.detection import summarize
 
+#: the per-run numbers that depend on the machine and its load, not on the model
+TIMINGS = ("elapsed_s", "ms_per_frame", "compile_s")
+
 #: metric -> modules it needs (LOE and motion cues come from other packages of loomgraph)
 NEEDS = {"loe": ("loomgraph.metrics.loe",),
          "f_measure": ("loomgraph.metrics.motion_cues", "loomgraph.stimuli.ground_truth")}

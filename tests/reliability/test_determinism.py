@@ -22,6 +22,7 @@ import pytest
 
 import loomgraph
 from loomgraph.cli import main
+from loomgraph.sweep.metrics import TIMINGS
 
 from ..conftest import GRAPHS, REPO
 from ..test_executors import every_port, stimulus_for
@@ -117,7 +118,7 @@ def _comparable(out):
     for path in sorted((out / "results").glob("*.json")):
         record = json.loads(path.read_text())
         metrics = {k: v for k, v in record["metrics"].items()
-                   if k not in ("elapsed_s", "ms_per_frame", "time")}
+                   if k not in TIMINGS + ("time",)}
         records[path.stem] = {"metrics": metrics, "curves": record.get("curves"),
                               "probes": record.get("probes")}
     return records

@@ -122,7 +122,8 @@ def plan_ids(out: Path) -> set[str]:
 
 def comparable(record: dict) -> dict:
     """What must be equal between two runs of a task: metrics (not timings) and curves."""
-    metrics = {k: v for k, v in record["metrics"].items() if k not in ("elapsed_s", "ms_per_frame")}
+    from loomgraph.sweep.metrics import TIMINGS
+    metrics = {k: v for k, v in record["metrics"].items() if k not in TIMINGS}
     return {"metrics": metrics, "curves": record["curves"],
             "labels": [record[k] for k in ("model", "point", "dataset", "item")]}
 
