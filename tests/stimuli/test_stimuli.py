@@ -426,7 +426,10 @@ def test_bad_common_options(kwargs, pattern):
 
 
 def test_huge_stimulus_refused():
-    with pytest.raises(InputError, match="GiB"):
+    """Refused before it is rendered, against LOOMGRAPH_MEMORY_LIMIT (loomgraph/budget.py)."""
+    from loomgraph.rings import ResourceError
+    with pytest.raises(ResourceError, match=r"1000000 frames of 1000x1000 px would need .* MiB, "
+                                            r"over the limit"):
         generate("grating", {"frames": 1_000_000}, size=(1000, 1000))
 
 
