@@ -120,7 +120,7 @@ def dark_adaptation_grey_kernel(luminance, l_o, n, out_scale, quantize, use_lut)
                                           out_scale, quantize)
 
 
-_DOC_STEPS = """
+DOC_STEPS = """
     Per channel c, with ``I_c`` the raw input (0..255):
 
     1. power law ``ψ_c = I_c ^ n_c`` (4.2 / 5.2 / 6.1);
@@ -149,7 +149,7 @@ class ColourExponents(LayerParams):
 
 class DarkAdaptation(Layer):
     __doc__ = """R3 dark adaptation of a colour image (thesis eq. 4.1–4.5; MODELS.md R3).
-""" + _DOC_STEPS + """
+""" + DOC_STEPS + """
     Colour enhancement (chapter 4): ``n_R, n_G, n_B = 0.6, 0.5, 0.4`` and
     ``255 · I'_c`` as uint8 RGB.
 """
@@ -172,7 +172,7 @@ class DarkAdaptation(Layer):
 
 class DarkAdaptationGrey(Layer):
     __doc__ = """R3 dark adaptation of a grey frame (thesis eq. 5.1–5.4, 6.1–6.4; MODELS.md R3).
-""" + _DOC_STEPS + """
+""" + DOC_STEPS + """
     The DLMCE L layer uses ``n = 0.4`` and outputs ``L_o ∈ [0, 1]``
     (``out_scale: 1``, ``quantize: false``).
 """

@@ -7,7 +7,7 @@ from numba import njit
 
 from loomgraph import Layer, Port
 
-from .dark_adaptation import _DOC_STEPS, ColourExponents, channel_plan
+from .dark_adaptation import DOC_STEPS, ColourExponents, channel_plan
 
 LEVELS = 256
 
@@ -62,7 +62,7 @@ def dark_adaptation_u8_kernel(rgb, enhanced, exponents):
 
 class DarkAdaptationU8(Layer):
     __doc__ = """R3 dark adaptation of a uint8 colour image (thesis eq. 4.1–4.5; MODELS.md R3).
-""" + _DOC_STEPS + """
+""" + DOC_STEPS + """
     The chapter-4 enhancer at memory speed: ``rgb[u8]`` in, ``rgb[u8]`` out, always
     ``out_scale: 255`` and quantised — the numbers of ``dark_adaptation`` (the float32
     layer, for float images) with its defaults, bit for bit.  Two passes over the

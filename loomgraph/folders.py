@@ -3,6 +3,7 @@
 Every command that writes a folder (``run --out``, ``combine --all --out``, ``enhance``,
 ``reproduce``, ``evaluate``, ``stimuli drive-set``) creates it here, so a path under a file,
 a device (``/dev/null/x``), ``/proc`` or a read-only disk gives the same one-line error.
+:func:`fsync_folder` makes a rename inside a folder durable (atomic writes, run folders).
 """
 
 from __future__ import annotations
@@ -25,3 +26,19 @@ def make_folder(path: str | os.PathLike) -> Path:
         raise LoomgraphError(f"{folder}: cannot create the output folder "
                              f"({exc.strerror or exc}); choose another --out") from None
     return folder
+
+
+def fsync_folder(folder: Path) -> None:
+    """Make a rename durable by syncing the folder entry (POSIX only; best effort)."""
+    if os.name != "posix":
+        return
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)

@@ -41,6 +41,7 @@ from pathlib import Path
 import numpy as np
 
 from loomgraph.errors import LoomgraphError
+from loomgraph.folders import fsync_folder
 from loomgraph.result import Result
 
 RESULT_JSON = "result.json"
@@ -95,7 +96,7 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes | Callable[[BinaryIO
     except OSError as exc:
         raise LoomgraphError(f"{path}: cannot write ({exc.strerror or exc}); choose an output "
                              f"folder you can write to") from None
-    _fsync_folder(folder)
+    fsync_folder(folder)
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:
@@ -115,22 +116,6 @@ def _umask() -> int:
     mask = os.umask(0o022)
     os.umask(mask)
     return mask
-
-
-def _fsync_folder(folder: Path) -> None:
-    """Make a rename durable by syncing the folder entry (POSIX only; best effort)."""
-    if os.name != "posix":
-        return
-    try:
-        fd = os.open(folder, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
 
 
 # --------------------------------------------------------------------------- result files

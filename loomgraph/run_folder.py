@@ -40,7 +40,7 @@ import time
 from pathlib import Path
 
 from loomgraph.errors import LoomgraphError
-from loomgraph.output import _fsync_folder
+from loomgraph.folders import fsync_folder
 
 try:
     import fcntl
@@ -144,7 +144,7 @@ def _apply(out: Path, staging: Path) -> None:
         raise LoomgraphError(f"{out}: cannot move the run's files into place "
                              f"({exc.strerror or exc}); the next run in this folder finishes "
                              f"the move") from None
-    _fsync_folder(out)
+    fsync_folder(out)
     shutil.rmtree(staging, ignore_errors=True)
 
 

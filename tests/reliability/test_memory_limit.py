@@ -4,7 +4,7 @@ Every allocation that grows with the frame size — ring buffers, the blocks of 
 input frames, the outputs and probes kept for every frame, a rendered stimulus — is added
 up before the first frame is read.  Too much is one ResourceError line (exit 2), and the
 process never grows past its start-up size plus the limit.  The RSS of each `loomgraph run`
-is measured with os.wait4 (that child's own peak, in KiB).
+is its own VmHWM, read by the child itself as it exits (see `run_cli`).
 """
 
 import os
@@ -23,22 +23,32 @@ from ..conftest import REPO
 START_UP_KIB = 400 * 1024     # python, numpy, numba, OpenCV and a compiled loop: ~150-250 MiB
 
 
+# `loomgraph ARGS` that reports its own peak RSS (VmHWM, KiB) on its last stderr line.  Not
+# os.wait4's ru_maxrss: Linux carries the forking process's high-water mark over exec, so a
+# child of a pytest process that has grown to 850 MiB would report at least that.
+_REPORTING_CLI = """
+import atexit, sys
+def peak():
+    with open("/proc/self/status") as status:
+        kib = next(line.split()[1] for line in status if line.startswith("VmHWM:"))
+    sys.stderr.write(f"VmHWM {kib}\\n")
+atexit.register(peak)
+from loomgraph.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
 def run_cli(args, limit=None, timeout=240):
     """Run `loomgraph ARGS`; return (exit status, stderr, that process's peak RSS in KiB)."""
-    import threading
     env = dict(os.environ)
     if limit is not None:
         env["LOOMGRAPH_MEMORY_LIMIT"] = str(limit)
-    with open(os.devnull, "w") as devnull, \
-            subprocess.Popen([sys.executable, "-m", "loomgraph", *args], cwd=REPO, env=env,
-                             stdout=devnull, stderr=subprocess.PIPE, text=True) as proc:
-        timer = threading.Timer(timeout, proc.kill)     # a hang fails, it does not block
-        timer.start()
-        err = proc.stderr.read()
-        _, status, usage = os.wait4(proc.pid, 0)
-        timer.cancel()
-        proc.returncode = os.waitstatus_to_exitcode(status)
-    return proc.returncode, err, usage.ru_maxrss
+    proc = subprocess.run([sys.executable, "-c", _REPORTING_CLI, *args], cwd=REPO, env=env,
+                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                          timeout=timeout)                 # a hang fails, it does not block
+    lines = proc.stderr.splitlines()
+    assert lines and lines[-1].startswith("VmHWM "), proc.stderr   # it exited, not killed
+    return proc.returncode, "\n".join(lines[:-1]) + "\n", int(lines[-1].split()[1])
 
 
 def one_resource_line(err: str) -> str:
