@@ -40,7 +40,7 @@ import time
 from pathlib import Path
 
 from loomgraph.errors import LoomgraphError
-from loomgraph.folders import fsync_folder
+from loomgraph.folders import fsync_folder, make_folder
 
 try:
     import fcntl
@@ -64,7 +64,7 @@ class RunFolder:
         self.staging: Path | None = None
 
     def __enter__(self) -> RunFolder:
-        _make_folder(self.out)
+        make_folder(self.out)
         clean(self.out, self.run_files)
         token = secrets.token_hex(4)
         self.staging = self.out / f"{STAGING_PREFIX}{os.getpid()}.{token}"
@@ -115,16 +115,6 @@ def _write_synced(path: Path, text: str) -> None:
     except OSError as exc:
         raise LoomgraphError(f"{path.parent.parent}: cannot write ({exc.strerror or exc}); "
                              f"choose an output folder you can write to") from None
-
-
-def _make_folder(out: Path) -> None:
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except FileExistsError:
-        raise LoomgraphError(f"{out}: exists and is not a folder; choose another output "
-                             f"folder") from None
-    except OSError as exc:
-        raise LoomgraphError(f"{out}: cannot create the output folder ({exc.strerror or exc})") from None
 
 
 def _apply(out: Path, staging: Path) -> None:
