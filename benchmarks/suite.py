@@ -103,7 +103,9 @@ def clip_for(graph, size: tuple[int, int], n: int, spec: str | None) -> np.ndarr
     from loomgraph.media import preprocess
     kind = next(iter(graph.inputs.values())).kind
     if kind == "rgb" and spec is None:
-        return np.broadcast_to(dim_photograph(size), (n, *size, 3))
+        # n real copies, as a user's stack of images is: a broadcast view would make
+        # Graph.run copy every image into a contiguous block (15 ms at 4000 × 3000)
+        return np.ascontiguousarray(np.broadcast_to(dim_photograph(size), (n, *size, 3)))
     spec = spec or "stimulus:panning"
     if spec.startswith("stimulus:") and ":frames=" not in spec and "panning" in spec:
         spec = spec + (",frames=" if spec.count(":") >= 2 else ":frames=") + str(min(n, 300))

@@ -47,3 +47,9 @@ def test_strided_arrays_give_the_same_numbers():
         DarkAdaptationU8.Params(), CTX))
     np.testing.assert_array_equal(out[:, ::2], float_path(np.ascontiguousarray(rgb[:, ::2])))
     assert not out[:, 1::2].any()                  # nothing written beside the view
+
+
+@pytest.mark.parametrize("size", [(7, 9), (40, 3)])
+def test_the_row_form_gives_the_kernel_numbers_in_any_bands(size):
+    from loomgraph.testing import check_row_form
+    check_row_form(DarkAdaptationU8, size=size, bands=(1, 2, 3, 7))
