@@ -9,6 +9,8 @@ from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
 
+from ._fast_power import RELATIVE_ERROR, certain, power_row
+
 
 @njit(cache=True, nogil=True)
 def normalised_response(v, n, mean):
@@ -91,6 +93,54 @@ def dark_adaptation_rgb_kernel(rgb, enhanced, exponents, out_scale, quantize, us
                                                       quantize)
 
 
+@njit(cache=True, nogil=True, error_model="numpy")
+def _formula_candidates(src, n, mean, f_lo, span, out_scale, quantize, float32_output, single,
+                        psi, scale_bits, r, sure):
+    """Steps 1–3 by the vectorised power law (:mod:`._fast_power`) for one row: the value
+    ``r[x]`` and whether it is ``sure`` to give libm's output; no division by 0 is possible
+    where ``sure`` is set.  The operations after the power are the formula's, in its order."""
+    w = src.shape[0]
+    for x in range(w):
+        single[x] = np.float32(src[x])
+    power_row(single.view(np.int32), n, psi, scale_bits)
+    slack = out_scale / span * (RELATIVE_ERROR + 2e-15)
+    for x in range(w):
+        v = np.float64(src[x])
+        p = psi[x]
+        den = p + mean
+        # the fast power holds for positive normal float32 values, and the error bound
+        # for a non-negative frame mean
+        valid = (np.float64(single[x]) == v) & (v >= 1.1754943508222875e-38) & \
+            (v <= 3.4028234663852886e+38) & (mean >= 0.0) & (den > 0.0)
+        q = out_scale * ((p / den - f_lo) / span)
+        q = np.floor(q + 0.5) if quantize else q
+        r[x] = q
+        sure[x] = valid and certain(q, slack + abs(q) * 2e-15, quantize, float32_output)
+
+
+@njit(cache=True, nogil=True)
+def _formula_frame(luminance, l_o, n, mean, f_lo, span, out_scale, quantize):
+    """Pass 2 by formula (fractional levels): the vectorised power law where its output is
+    sure to equal libm's, libm's ``pow`` (``adapted_value``) at the other pixels."""
+    w = luminance.shape[1]
+    single = np.empty(w, np.float32)
+    psi = np.empty(w)
+    scale_bits = np.empty(w, np.int64)
+    r = np.empty(w)
+    sure = np.empty(w, np.bool_)
+    float32_output = l_o.itemsize == 4          # a frame port is float32
+    for y in range(luminance.shape[0]):
+        _formula_candidates(luminance[y], n, mean, f_lo, span, out_scale, quantize,
+                            float32_output, single, psi, scale_bits, r, sure)
+        row = l_o[y]
+        for x in range(w):
+            row[x] = r[x]
+        for x in range(w):
+            if not sure[x]:
+                row[x] = adapted_value(np.float64(luminance[y, x]), n, mean, f_lo, span,
+                                       out_scale, quantize)
+
+
 @njit(cache=True, nogil=True)
 def dark_adaptation_grey_kernel(luminance, l_o, n, out_scale, quantize, use_lut):
     h, w = luminance.shape
@@ -109,15 +159,14 @@ def dark_adaptation_grey_kernel(luminance, l_o, n, out_scale, quantize, use_lut)
     table = np.empty(256)
     mean, f_lo, span, flat, lookup = channel_plan(total, h * w, lo, hi, n, out_scale, quantize,
                                                   use_lut, whole, table)
-    for y in range(h):
-        for x in range(w):
-            if flat:
-                l_o[y, x] = 0.0
-            elif lookup:
+    if flat:
+        l_o[...] = 0.0
+    elif lookup:
+        for y in range(h):
+            for x in range(w):
                 l_o[y, x] = table[int(luminance[y, x])]
-            else:
-                l_o[y, x] = adapted_value(np.float64(luminance[y, x]), n, mean, f_lo, span,
-                                          out_scale, quantize)
+    else:
+        _formula_frame(luminance, l_o, n, mean, f_lo, span, out_scale, quantize)
 
 
 DOC_STEPS = """
