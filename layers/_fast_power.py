@@ -36,7 +36,7 @@ _MANTISSA = 1.0 / 8388608.0  # 2^-23
 
 # error_model="numpy": a division without Python's ZeroDivisionError test, which would stop
 # the loop from being vectorised (the divisors here are never 0).
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 def power_row(bits, n, out, scale_bits):
     """``out[x] = I[x] ^ n`` for the float32 pixels whose bits are ``bits`` (int32).
 

@@ -50,3 +50,45 @@ def test_flat_channel_gives_zero():
     rgb[..., 0] = 0.0
     (out,) = run(DarkAdaptation, [rgb], ctx=CTX)
     assert np.all(out == 0)
+
+
+def libm_formula(lum, n, scale, quantize, dtype=np.float32):
+    """The grey kernel's formula path with libm's pow at every pixel (the layer's numbers)."""
+    from loomgraph.layers.dark_adaptation import adapted_value, normalised_response
+    v = lum.astype(np.float64)
+    total = 0.0
+    for value in v.flat:                  # the kernel's sum, in row order
+        total += value
+    mean = total / v.size
+    f_lo = normalised_response(v.min(), n, mean)
+    span = normalised_response(v.max(), n, mean) - f_lo
+    out = np.empty(lum.shape, dtype)
+    for index, value in np.ndenumerate(v):
+        out[index] = adapted_value(value, n, mean, f_lo, span, scale, quantize)
+    return out
+
+
+def test_fractional_levels_give_libm_numbers_bit_for_bit():
+    """The vectorised power law is used only where its output is sure to be libm's."""
+    from loomgraph.layers.dark_adaptation import dark_adaptation_grey_kernel
+    rng = np.random.default_rng(7)
+    cases = 0
+    for n in (0.4, 0.01, 1.0, 4.0, 2.2):
+        for top, offset in ((255.0, 0.0), (1.0, 0.0), (1e-3, 0.0), (0.5, 100.0), (255.0, 0.0)):
+            lum = (rng.random((24, 40)) * top + offset).astype(np.float32)
+            lum[rng.random(lum.shape) < 0.1] = 0.0
+            for scale, quantize in ((1.0, False), (255.0, True)):
+                out = np.empty(lum.shape, np.float32)
+                dark_adaptation_grey_kernel(lum, out, n, scale, quantize, True)
+                np.testing.assert_array_equal(out, libm_formula(lum, n, scale, quantize))
+                cases += 1
+    assert cases == 50
+
+
+def test_values_that_are_not_float32_take_libm_pow():
+    from loomgraph.layers.dark_adaptation import dark_adaptation_grey_kernel
+    lum = np.random.default_rng(8).random((12, 16)) * 200.0 + 1e-9     # float64 values
+    for dtype in (np.float32, np.float64):                            # a float64 L_o too
+        out = np.empty(lum.shape, dtype)
+        dark_adaptation_grey_kernel(lum, out, 0.4, 1.0, False, True)
+        np.testing.assert_array_equal(out, libm_formula(lum, 0.4, 1.0, False, dtype))
