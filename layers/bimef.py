@@ -19,6 +19,15 @@ def brightness_transfer(p: np.ndarray, k: float, a: float, b: float) -> np.ndarr
     return np.exp(b * (1.0 - gamma)) * np.power(np.maximum(p, 0.0), gamma)
 
 
+def brightness_transfer_in_place(p: np.ndarray, k: float, a: float, b: float) -> np.ndarray:
+    """:func:`brightness_transfer` into ``p`` itself (float64), without temporaries."""
+    gamma = k ** a
+    np.maximum(p, 0.0, out=p)
+    np.power(p, gamma, out=p)
+    p *= np.exp(b * (1.0 - gamma))
+    return p
+
+
 def image_entropy(values: np.ndarray) -> float:
     """Shannon entropy (bits) of values in 0..1 quantised to 256 levels (MATLAB ``entropy``)."""
     q = np.clip(np.rint(np.asarray(values) * 255.0), 0, 255).astype(np.int64)
@@ -61,12 +70,20 @@ def bimef_enhance(rgb: np.ndarray, *, mu: float, a: float, b: float, lam: float,
         minimize_scalar = require("scipy.optimize", "the BIMEF enhancer").minimize_scalar
         k = float(minimize_scalar(lambda kk: -image_entropy(brightness_transfer(y_dark, kk, a, b)),
                                   bounds=(1.0, k_max), method="bounded").x)
-        exposed = np.minimum(brightness_transfer(image, k, a, b), 1.0)
+        exposed = brightness_transfer_in_place(image.copy(), k, a, b)
+        np.minimum(exposed, 1.0, out=exposed)
     else:
-        k, exposed = 1.0, image
-    weight = (t ** mu)[..., None]                                   # W = T^μ
-    fused = image * weight + exposed * (1.0 - weight)
-    return (np.clip(fused, 0.0, 1.0) * 255.0).astype(np.float32), k
+        k, exposed = 1.0, image.copy()
+    # W = T^μ; fused = image · W + exposed · (1 − W), computed in place (the same numbers):
+    # at 4000 × 3000 each float64 colour temporary is 288 MB
+    weight = (t ** mu)[..., None]
+    image *= weight
+    exposed *= 1.0 - weight
+    image += exposed
+    del exposed
+    np.clip(image, 0.0, 1.0, out=image)
+    image *= 255.0
+    return image.astype(np.float32), k
 
 
 def bimef_kernel(rgb, enhanced, mu, a, b, lam, window, sharpness, dark, k_max, solver, tol):
