@@ -156,3 +156,11 @@ def test_dark_adaptation_bench_prints_the_lut_and_clahe_times_and_ratios(capsys)
     assert line.startswith("dark_adaptation 40x60: graph ")
     for part in ("one cv2.LUT pass", "CLAHE", "CLAHE/graph", "target <= 2.5", "target >= 3"):
         assert part in line
+
+
+def test_the_colour_input_is_a_stack_of_real_images_not_a_broadcast_view():
+    """A broadcast view made Graph.run copy every image, which a user's own stack does not."""
+    graph = loomgraph.load("dark_adaptation")
+    images = suite.clip_for(graph, (30, 40), 3, None)
+    assert images.shape == (3, 30, 40, 3) and images.dtype == np.uint8
+    assert images.flags.c_contiguous and images.strides[0] == 30 * 40 * 3
