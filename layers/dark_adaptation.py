@@ -113,9 +113,9 @@ def _formula_candidates(src, n, mean, f_lo, span, out_scale, quantize, float32_o
         valid = (np.float64(single[x]) == v) & (v >= 1.1754943508222875e-38) & \
             (v <= 3.4028234663852886e+38) & (mean >= 0.0) & (den > 0.0)
         q = out_scale * ((p / den - f_lo) / span)
-        q = np.floor(q + 0.5) if quantize else q
-        r[x] = q
+        # the check is on the unrounded value: whether it is sure of the rounding
         sure[x] = valid and certain(q, slack + abs(q) * 2e-15, quantize, float32_output)
+        r[x] = np.floor(q + 0.5) if quantize else q
 
 
 @njit(cache=True, nogil=True)

@@ -92,3 +92,29 @@ def test_values_that_are_not_float32_take_libm_pow():
         out = np.empty(lum.shape, dtype)
         dark_adaptation_grey_kernel(lum, out, 0.4, 1.0, False, True)
         np.testing.assert_array_equal(out, libm_formula(lum, 0.4, 1.0, False, dtype))
+
+
+def test_rounding_to_whole_levels_is_checked_before_it_is_done():
+    """At out_scale 1e10 the fast and libm values differ by about 1e-4 levels, so a few
+    hundred of 10⁶ pixels lie close to a .5 boundary; each must come out as libm's."""
+    from numba import njit
+
+    from loomgraph.layers.dark_adaptation import (adapted_value, dark_adaptation_grey_kernel,
+                                                  normalised_response)
+
+    @njit
+    def libm_rows(v, out, n, mean, f_lo, span, scale):
+        for y in range(v.shape[0]):
+            for x in range(v.shape[1]):
+                out[y, x] = adapted_value(np.float64(v[y, x]), n, mean, f_lo, span, scale, True)
+
+    lum = (np.random.default_rng(9).random((1000, 1000)) * 255.0).astype(np.float32)
+    out = np.empty(lum.shape)
+    dark_adaptation_grey_kernel(lum, out, 0.4, 1e10, True, True)
+    v = lum.astype(np.float64)
+    mean = float(np.cumsum(v.ravel())[-1]) / v.size          # the kernel's sum, in row order
+    f_lo = normalised_response(v.min(), 0.4, mean)
+    span = normalised_response(v.max(), 0.4, mean) - f_lo
+    expected = np.empty(lum.shape)
+    libm_rows(lum, expected, 0.4, mean, f_lo, span, 1e10)
+    np.testing.assert_array_equal(out, expected)
