@@ -17,8 +17,9 @@ The layer's output is float32 (or whole levels), far coarser than that error.  S
 :func:`certain` decides per pixel whether the output is sure to round to the value libm's
 ``pow`` gives: if ``r − E`` and ``r + E`` round to the same output value, where ``E`` bounds
 the difference of the two float64 evaluations, the libm one rounds there too (rounding is
-monotone).  The few pixels where it is not sure (about 1 in 10⁵, more when the frame's
-range of ψ' is tiny) are recomputed with libm.  The layer's numbers therefore equal the libm
+monotone).  The few pixels where it is not sure (0.14 % of the bench's panning frames; more
+when the frame's range of ψ' is narrow, since the bound grows as 1 / span) are recomputed
+with libm.  The layer's numbers therefore equal the libm
 formula's bit for bit, and ``tests/builtin_layers/test_dark_adaptation.py`` checks that.
 """
 
