@@ -179,17 +179,19 @@ def choose(plan: Plan, steps, *, workers: int | None = None, chunk: int = 16,
     costs = measure_steps(plan, steps)
     total = sum(costs) or 1e-12
     options = []
-    in_groups = sum(c for c, s in zip(costs, steps) if isinstance(s, fusion.Group))
-    if in_groups:
-        speedup = total / (total - in_groups + in_groups / workers)
-        options.append(Strategy("bands", workers, predicted=speedup, costs=costs))
     # A long schedule is built as segments (loomgraph.segments), which only the serial
     # and bands loops are; the search over pipeline cuts would also grow as its cube.
     long = segments.is_long(steps)
+    # frames first: on a tie with bands (a memoryless graph whose layers have row forms,
+    # e.g. dark_adaptation_u8) it wins, having one barrier per chunk, not one per pass
     if stateless(plan) and chunk >= 2 and not long:
         k = min(workers, chunk)
         options.append(Strategy("frames", k, predicted=k * chunk / (k * -(-chunk // k)),
                                 costs=costs))
+    in_groups = sum(c for c, s in zip(costs, steps) if isinstance(s, fusion.Group))
+    if in_groups:
+        speedup = total / (total - in_groups + in_groups / workers)
+        options.append(Strategy("bands", workers, predicted=speedup, costs=costs))
     found = None if long else best_pipeline(plan, steps, costs, workers)
     if found is not None and chunk >= 2:
         slowest, stages = found

@@ -262,7 +262,11 @@ def test_choose_picks_frames_for_a_memoryless_graph_and_serial_when_it_does_not_
     assert parallel.stateless(plan)
     assert parallel.choose(plan, steps, workers=2, chunk=8).kind == "frames"
     assert parallel.choose(plan, steps, workers=1).kind == "serial"
-    assert parallel.choose(plan, steps, workers=2, chunk=1).kind == "serial"
+    # one image a call cannot be split by frames; dark_adaptation_u8's row form splits it by bands
+    assert parallel.choose(plan, steps, workers=2, chunk=1).kind == "bands"
+    _, clahe = plan_for(GRAPHS / "enhance_clahe.yaml", size=(64, 64))   # no row form
+    assert parallel.stateless(clahe)
+    assert parallel.choose(clahe, fusion.plan_steps(clahe), workers=2, chunk=1).kind == "serial"
     _, tpm = plan_for(GRAPHS / "tpm.yaml")
     assert not parallel.stateless(tpm)
     before = [b.data.copy() for b in tpm.buffers]
