@@ -4,7 +4,7 @@ framework's overhead on graphs/dim_light_lgmd.yaml (thesis chapter 6, MODELS.md 
 One ``@njit`` function loops over the frames and, per frame, runs
 
 1. R3 grey dark adaptation (the layer's own whole-frame kernel: a statistics pass and a
-   lookup or formula pass) into a ring of the last n_f + 2 frames of L_o;
+   lookup or formula pass) into a ring of the last n_f + 1 frames of L_o;
 2. R4's three passes (the layer's row functions): |L̃(t) − L̃(t−1)| and Σ L̃, then max P̂;
 3. in ONE pass over the rows: R4's P_o = P̂ / max P̂, A3's E = mean of the last m P_o,
    the three A4 cells S_k = E + E(t−k) ⊛ RING8 − E(t−k) and Ŝ_k, A5's M, P_M = 255 · M,
@@ -12,7 +12,7 @@ One ``@njit`` function loops over the frames and, per frame, runs
    (Σ|P_M(t−1)|);
 4. B3, B7, B5 and B6 on the frame's sums.
 
-It keeps only what must outlive a frame (rings of L_o, P_o, E and P_M), has no ring
+It keeps only what must outlive a frame (rings of L_o, P_o, E and P_M, and R4's L̃(t − 1)), has no ring
 buffers' mirror copies of E or P_M and no per-layer loops, and uses the layers'
 arithmetic and the row primitives of ``layers/_stencil.py`` (every sum in the layers'
 order), so it gives the graph's numbers bit for bit (``tests/test_bench.py``).  Like the
@@ -44,8 +44,9 @@ def run_dim_light(frames, n, out_scale, quantize, use_lut, lp_weights, a, warm_s
                   n_cell, ffi_threshold, ffi_enabled, nmp_out, spike_out, alarm_out, mp_out,
                   ffi_out):
     t_len, h, w = frames.shape
-    depth = lp_weights.shape[0] + 1                   # L_o(t) … L_o(t − n_f − 1)
+    depth = lp_weights.shape[0]                       # L_o(t) … L_o(t − n_f)
     lo = np.zeros((2 * depth, h, w), np.float32)      # mirrored: lo[head:head + depth]
+    smoothed = np.zeros((h, w), np.float64)           # R4's state: L̃(t − 1)
     p_ring = np.zeros((m, h, w), np.float32)          # P_o(t − k), k < m
     e_ring = np.zeros((4, h, w), np.float32)          # E(t − k), k ≤ 3
     pm_now = np.zeros((h, w), np.float32)
@@ -69,10 +70,10 @@ def run_dim_light(frames, n, out_scale, quantize, use_lut, lp_weights, a, warm_s
         copy_frame(lo[head], lo[head + depth])
         window = lo[head:head + depth]
         p_o = p_ring[hp]
-        constraint_change_rows(0, h, part, window, p_o, t, lp_weights, a, warm_start)
-        constraint_threshold(part, window, p_o, t, lp_weights, a, warm_start)
-        constraint_peak_rows(0, h, part, window, p_o, t, lp_weights, a, warm_start)
-        constraint_peak(part, window, p_o, t, lp_weights, a, warm_start)
+        constraint_change_rows(0, h, part, window, p_o, smoothed, t, lp_weights, a, warm_start)
+        constraint_threshold(part, window, p_o, smoothed, t, lp_weights, a, warm_start)
+        constraint_peak_rows(0, h, part, window, p_o, smoothed, t, lp_weights, a, warm_start)
+        constraint_peak(part, window, p_o, smoothed, t, lp_weights, a, warm_start)
         threshold, peak = part[h, 0], part[h, 1]
         e_now = e_ring[he]
         mp = 0.0

@@ -12,7 +12,9 @@ from ._stencil import row_max, row_sum
 
 
 # The row form: pass 1 leaves P = |L̃(t) − L̃(t−1)| in p_o and each row's Σ L̃(t) in
-# part[y, 0]; its finish puts T_p in part[H, 0].  Pass 2 finds each row's max P̂ (part[y, 1]),
+# part[y, 0], and keeps L̃(t) in the state for the next frame (the same float64 numbers that
+# recomputing L̃(t − 1) from L_o(t − 1 − k) gives: the same taps, weights and order); its
+# finish puts T_p in part[H, 0].  Pass 2 finds each row's max P̂ (part[y, 1]),
 # its finish max P̂ (part[H, 1]); pass 3 writes P_o = P̂ / max P̂.  The whole-frame kernel runs
 # the same passes over all rows.
 
@@ -38,17 +40,13 @@ def _low_pass(l_o, y, first, count, weights, acc):
 
 
 @njit(cache=True, nogil=True)
-def constraint_change_rows(y0, y1, part, l_o, p_o, t, weights, a, warm_start):
+def constraint_change_rows(y0, y1, part, l_o, p_o, smoothed, t, weights, a, warm_start):
     now, prev = _taps(t, weights.shape[0], warm_start)
     norm_now = 0.0
     for k in range(now):
         norm_now += weights[k]
-    norm_prev = 0.0
-    for k in range(prev):
-        norm_prev += weights[k]
     w = p_o.shape[1]
     filtered = np.empty(w, np.float64)
-    past = np.empty(w, np.float64)
     scratch = np.empty(w, np.float64)
     for y in range(y0, y1):
         _low_pass(l_o, y, 0, now, weights, filtered)
@@ -56,17 +54,19 @@ def constraint_change_rows(y0, y1, part, l_o, p_o, t, weights, a, warm_start):
             filtered[x] = filtered[x] / norm_now          # L̃(t) (5.6–5.8)
         part[y, 0] = row_sum(filtered, scratch)
         out = p_o[y]
+        last = smoothed[y]                                # L̃(t − 1), kept from frame t − 1
         if prev > 0:
-            _low_pass(l_o, y, 1, prev, weights, past)
             for x in range(w):
-                out[x] = abs(filtered[x] - past[x] / norm_prev)   # P (5.5)
+                out[x] = abs(filtered[x] - last[x])       # P (5.5)
         else:
             for x in range(w):
                 out[x] = 0.0
+        for x in range(w):
+            last[x] = filtered[x]
 
 
 @njit(cache=True, nogil=True)
-def constraint_threshold(part, l_o, p_o, t, weights, a, warm_start):
+def constraint_threshold(part, l_o, p_o, smoothed, t, weights, a, warm_start):
     h, w = p_o.shape
     total = 0.0
     for y in range(h):
@@ -75,7 +75,7 @@ def constraint_threshold(part, l_o, p_o, t, weights, a, warm_start):
 
 
 @njit(cache=True, nogil=True)
-def constraint_peak_rows(y0, y1, part, l_o, p_o, t, weights, a, warm_start):
+def constraint_peak_rows(y0, y1, part, l_o, p_o, smoothed, t, weights, a, warm_start):
     # P ≥ 0, so the row's max P̂ is its max P where that passes T_p, else 0
     h = p_o.shape[0]
     threshold = part[h, 0]
@@ -85,7 +85,7 @@ def constraint_peak_rows(y0, y1, part, l_o, p_o, t, weights, a, warm_start):
 
 
 @njit(cache=True, nogil=True)
-def constraint_peak(part, l_o, p_o, t, weights, a, warm_start):
+def constraint_peak(part, l_o, p_o, smoothed, t, weights, a, warm_start):
     h = p_o.shape[0]
     peak = 0.0
     for y in range(h):
@@ -95,7 +95,7 @@ def constraint_peak(part, l_o, p_o, t, weights, a, warm_start):
 
 
 @njit(cache=True, nogil=True)
-def constraint_normalise_rows(y0, y1, part, l_o, p_o, t, weights, a, warm_start):
+def constraint_normalise_rows(y0, y1, part, l_o, p_o, smoothed, t, weights, a, warm_start):
     h, w = p_o.shape
     threshold = part[h, 0]
     peak = part[h, 1]
@@ -111,17 +111,18 @@ def constraint_normalise_rows(y0, y1, part, l_o, p_o, t, weights, a, warm_start)
 
 
 @njit(cache=True, nogil=True)
-def spatiotemporal_constraint_kernel(l_o, p_o, t, weights, a, warm_start):
+def spatiotemporal_constraint_kernel(l_o, p_o, smoothed, t, weights, a, warm_start):
     """The whole frame: the three passes over all rows, each followed by its finish.
 
-    l_o: (n_f + 2, H, W), newest first; L̃(t) uses l_o[0 .. n_f], L̃(t−1) l_o[1 .. n_f+1]."""
+    l_o: (n_f + 1, H, W), newest first; L̃(t) uses l_o[0 .. n_f].  smoothed: L̃(t − 1),
+    kept from the previous frame (float64), overwritten with L̃(t)."""
     h = p_o.shape[0]
     part = np.empty((h + 1, 2), np.float64)
-    constraint_change_rows(0, h, part, l_o, p_o, t, weights, a, warm_start)
-    constraint_threshold(part, l_o, p_o, t, weights, a, warm_start)
-    constraint_peak_rows(0, h, part, l_o, p_o, t, weights, a, warm_start)
-    constraint_peak(part, l_o, p_o, t, weights, a, warm_start)
-    constraint_normalise_rows(0, h, part, l_o, p_o, t, weights, a, warm_start)
+    constraint_change_rows(0, h, part, l_o, p_o, smoothed, t, weights, a, warm_start)
+    constraint_threshold(part, l_o, p_o, smoothed, t, weights, a, warm_start)
+    constraint_peak_rows(0, h, part, l_o, p_o, smoothed, t, weights, a, warm_start)
+    constraint_peak(part, l_o, p_o, smoothed, t, weights, a, warm_start)
+    constraint_normalise_rows(0, h, part, l_o, p_o, smoothed, t, weights, a, warm_start)
 
 
 class SpatiotemporalConstraint(Layer):
@@ -138,12 +139,16 @@ class SpatiotemporalConstraint(Layer):
     (``t − k ≥ 0``, weights renormalised) and ``P(0) = 0``, so the clip's first
     frame is not seen as a jump from black; with ``warm_start: false`` the
     frames before the clip are zeros, as on a delay edge.
+
+    L̃(t − 1) is kept as state from the previous frame rather than recomputed from
+    L_o(t − 1 − k), which gives the same numbers bit for bit.
     """
 
     name = "spatiotemporal_constraint"
     inputs = {"l_o": Port("frame", "dark-adapted luminance L_o",
-                          window=lambda params, ctx: params.n_f + 2)}
+                          window=lambda params, ctx: params.n_f + 1)}
     outputs = {"p_o": Port("frame", "constrained, normalised change P_o ∈ [0, 1]")}
+    state = ("smoothed",)
     uses_frame_index = True
 
     class Params(LayerParams):
@@ -155,6 +160,12 @@ class SpatiotemporalConstraint(Layer):
         a: float = param(0.2, ge=0, doc="α of the adaptive threshold T_p = α · mean L̃ (5.10)")
         warm_start: bool = param(True, choice=True,
                                  doc="low-pass over the clip's own frames only at its start")
+
+    @classmethod
+    def initial_state(cls, params, context):
+        # L̃(−1): 0, as the low-pass of the zeros before the clip (warm_start: false);
+        # with warm_start P(0) = 0 and it is not read
+        return {"smoothed": np.zeros((context.height, context.width), np.float64)}
 
     @staticmethod
     def constants(params, context):
