@@ -90,9 +90,10 @@ def power_row(bits, n, out, scale_bits):
 def certain(r, bound, quantize, float32_output):
     """True if every value within ``bound`` of ``r`` gives the same output: the same
     float32 (``float32_output``), the same whole level (``quantize``), or — for a float64
-    output, which keeps every bit — only when ``bound`` is 0."""
-    if quantize:
-        return np.floor(r - bound + 0.5) == np.floor(r + bound + 0.5)
-    if float32_output:
-        return np.float32(r - bound) == np.float32(r + bound)
-    return False
+    output, which keeps every bit — never.  Branch-free, so that a loop calling it is
+    vectorised."""
+    lo = r - bound
+    hi = r + bound
+    same_level = np.floor(lo + 0.5) == np.floor(hi + 0.5)
+    same_float32 = (np.float32(lo) == np.float32(hi)) & float32_output
+    return same_level if quantize else same_float32

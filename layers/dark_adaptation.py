@@ -94,11 +94,12 @@ def dark_adaptation_rgb_kernel(rgb, enhanced, exponents, out_scale, quantize, us
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _formula_candidates(src, n, mean, f_lo, span, out_scale, quantize, float32_output, single,
-                        psi, scale_bits, r, sure):
-    """Steps 1–3 by the vectorised power law (:mod:`._fast_power`) for one row: the value
-    ``r[x]`` and whether it is ``sure`` to give libm's output; no division by 0 is possible
-    where ``sure`` is set.  The operations after the power are the formula's, in its order."""
+def _formula_candidates(src, out, n, mean, f_lo, span, out_scale, quantize, float32_output,
+                        single, psi, scale_bits, sure):
+    """Steps 1–3 by the vectorised power law (:mod:`._fast_power`) for one row, into
+    ``out``, and whether each value is ``sure`` to be libm's output; no division by 0 is
+    possible where ``sure`` is set.  The operations after the power are the formula's, in
+    its order."""
     w = src.shape[0]
     for x in range(w):
         single[x] = np.float32(src[x])
@@ -114,8 +115,8 @@ def _formula_candidates(src, n, mean, f_lo, span, out_scale, quantize, float32_o
             (v <= 3.4028234663852886e+38) & (mean >= 0.0) & (den > 0.0)
         q = out_scale * ((p / den - f_lo) / span)
         # the check is on the unrounded value: whether it is sure of the rounding
-        sure[x] = valid and certain(q, slack + abs(q) * 2e-15, quantize, float32_output)
-        r[x] = np.floor(q + 0.5) if quantize else q
+        sure[x] = valid & certain(q, slack + abs(q) * 2e-15, quantize, float32_output)
+        out[x] = np.floor(q + 0.5) if quantize else q
 
 
 @njit(cache=True, nogil=True)
@@ -126,15 +127,12 @@ def _formula_frame(luminance, l_o, n, mean, f_lo, span, out_scale, quantize):
     single = np.empty(w, np.float32)
     psi = np.empty(w)
     scale_bits = np.empty(w, np.int64)
-    r = np.empty(w)
     sure = np.empty(w, np.bool_)
     float32_output = l_o.itemsize == 4          # a frame port is float32
     for y in range(luminance.shape[0]):
-        _formula_candidates(luminance[y], n, mean, f_lo, span, out_scale, quantize,
-                            float32_output, single, psi, scale_bits, r, sure)
         row = l_o[y]
-        for x in range(w):
-            row[x] = r[x]
+        _formula_candidates(luminance[y], row, n, mean, f_lo, span, out_scale, quantize,
+                            float32_output, single, psi, scale_bits, sure)
         for x in range(w):
             if not sure[x]:
                 row[x] = adapted_value(np.float64(luminance[y, x]), n, mean, f_lo, span,
