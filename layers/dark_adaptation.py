@@ -98,24 +98,31 @@ def _formula_candidates(src, out, n, mean, f_lo, span, out_scale, quantize, floa
                         single, psi, scale_bits, sure):
     """Steps 1–3 by the vectorised power law (:mod:`._fast_power`) for one row, into
     ``out``, and whether each value is ``sure`` to be libm's output; no division by 0 is
-    possible where ``sure`` is set.  The operations after the power are the formula's, in
-    its order."""
+    possible where ``sure`` is set.
+
+    After the power the steps are the formula's, except that ``out_scale / span`` is one
+    factor: that is two roundings, as the formula's division and product are, so the
+    same bound holds (:func:`._fast_power.certain`)."""
     w = src.shape[0]
     for x in range(w):
         single[x] = np.float32(src[x])
     power_row(single.view(np.int32), n, psi, scale_bits)
-    slack = out_scale / span * (RELATIVE_ERROR + 2e-15)
+    scale = out_scale / span
+    slack = scale * (RELATIVE_ERROR + 2e-15)
     for x in range(w):
         v = np.float64(src[x])
         p = psi[x]
         den = p + mean
-        # the fast power holds for positive normal float32 values, and the error bound
-        # for a non-negative frame mean
-        valid = (np.float64(single[x]) == v) & (v >= 1.1754943508222875e-38) & \
-            (v <= 3.4028234663852886e+38) & (mean >= 0.0) & (den > 0.0)
-        q = out_scale * ((p / den - f_lo) / span)
-        # the check is on the unrounded value: whether it is sure of the rounding
-        sure[x] = valid & certain(q, slack + abs(q) * 2e-15, quantize, float32_output)
+        # the fast power holds for positive normal float32 values
+        sure[x] = (np.float64(single[x]) == v) & (v >= 1.1754943508222875e-38) & \
+            (v <= 3.4028234663852886e+38) & (den > 0.0)
+        psi[x] = (p / den - f_lo) * scale
+    # the check is on the unrounded value: whether it is sure of the rounding; the error
+    # bound holds for a non-negative frame mean
+    usable = (mean >= 0.0) & (quantize | float32_output)
+    for x in range(w):
+        q = psi[x]
+        sure[x] &= usable & certain(q, slack + abs(q) * 2e-15, quantize, float32_output)
         out[x] = np.floor(q + 0.5) if quantize else q
 
 
