@@ -17,9 +17,15 @@ def _magnified_patch(image: np.ndarray, centre, side: int, s: float) -> np.ndarr
     """The ``side × side`` patch centred on ``centre`` of ``image`` shrunk by ``s`` (bilinear):
     pixel q samples image(centre + s · (q − c)), c the patch centre."""
     c = (side - 1) / 2.0
-    m = np.array([[s, 0.0, centre[0] - s * c], [0.0, s, centre[1] - s * c]], np.float64)
+    m = _SCALING.copy()
+    m[0, 0] = m[1, 1] = s
+    m[0, 2] = centre[0] - s * c
+    m[1, 2] = centre[1] - s * c
     return cv2.warpAffine(image, m, (side, side), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
                           borderMode=cv2.BORDER_REPLICATE)
+
+
+_SCALING = np.zeros((2, 3), np.float64)
 
 
 def best_scale(previous: np.ndarray, current: np.ndarray, p0, p1, half: int, scales,
@@ -37,7 +43,8 @@ def best_scale(previous: np.ndarray, current: np.ndarray, p0, p1, half: int, sca
     errors = []
     for s in scales:
         region = _magnified_patch(current, p1, side + 2 * margin, s)
-        errors.append(float(cv2.matchTemplate(region, template, cv2.TM_SQDIFF_NORMED).min()))
+        # minMaxLoc: the same float32 minimum as ndarray.min, at a third of the call's cost
+        errors.append(cv2.minMaxLoc(cv2.matchTemplate(region, template, cv2.TM_SQDIFF_NORMED))[0])
     k = int(np.argmin(errors))
     return float(scales[k]), errors[k], errors[0]
 
