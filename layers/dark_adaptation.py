@@ -119,7 +119,7 @@ def _formula_candidates(src, out, n, mean, f_lo, span, out_scale, quantize, floa
         psi[x] = (p / den - f_lo) * scale
     # the check is on the unrounded value: whether it is sure of the rounding; the error
     # bound holds for a non-negative frame mean
-    usable = (mean >= 0.0) & (quantize | float32_output)
+    usable = mean >= 0.0
     for x in range(w):
         q = psi[x]
         sure[x] &= usable & certain(q, slack + abs(q) * 2e-15, quantize, float32_output)

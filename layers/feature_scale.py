@@ -17,15 +17,12 @@ def _magnified_patch(image: np.ndarray, centre, side: int, s: float) -> np.ndarr
     """The ``side × side`` patch centred on ``centre`` of ``image`` shrunk by ``s`` (bilinear):
     pixel q samples image(centre + s · (q − c)), c the patch centre."""
     c = (side - 1) / 2.0
-    m = _SCALING.copy()
+    m = np.zeros((2, 3), np.float64)    # filled in place: np.array of nested lists costs more
     m[0, 0] = m[1, 1] = s
     m[0, 2] = centre[0] - s * c
     m[1, 2] = centre[1] - s * c
     return cv2.warpAffine(image, m, (side, side), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
                           borderMode=cv2.BORDER_REPLICATE)
-
-
-_SCALING = np.zeros((2, 3), np.float64)
 
 
 def best_scale(previous: np.ndarray, current: np.ndarray, p0, p1, half: int, scales,
