@@ -1,6 +1,8 @@
-"""Contact sheets of the collision warning on the crash clips: for each clip the frame at the
-first alarm (the warning's bearing marked) and at contact, and the risk curve with the
-threshold, the contact frame and the lead window [contact − 2 s, contact − 0.5 s].
+"""Contact sheets of a collision graph on the crash clips: for each clip the frame at the
+first alarm (the warning's bearing marked) and at contact, and the graph's response (its
+risk, or its NMP) with the spiking threshold, the contact frame and the lead window
+[contact − 2 s, contact − 0.5 s].  The graph needs ``bearing_x`` and ``bearing_y`` outputs
+(``warning.yaml``, ``warning_features.yaml`` and ``collision.yaml`` have them).
 
     python -m loomgraph.benchmarks.warning_sheets --out docs/img/warning/
                                                   [--graph warning] [--clips DIR]
@@ -27,7 +29,8 @@ def sheet(clip, result, threshold, path):
 
     o = result.outputs
     frames = np.asarray(result.probes["luminance"])
-    risk = np.asarray(o["risk"])
+    response = result.roles.get("risk") or result.roles.get("response")
+    risk = np.asarray(o[response])
     n = len(risk)
     h, w = frames.shape[1:]
     alarm = result.alarm_frame
@@ -52,7 +55,7 @@ def sheet(clip, result, threshold, path):
         a.set_title(f"{label}: frame {t}{lead}" + (f"\nttc {ttc:.2f} s" if np.isfinite(ttc)
                                                    else ""), fontsize=8)
     a = ax[2]
-    a.plot(risk, color="k", lw=1, label="risk")
+    a.plot(risk, color="k", lw=1, label=response)
     a.axhline(threshold, color="tab:orange", ls="--", lw=1, label="threshold")
     if contact is not None:
         a.axvspan(contact - 60, contact - 15, color="tab:green", alpha=0.15,
@@ -82,7 +85,8 @@ def main(argv=None):
     ap.add_argument("--only", nargs="*", help="these clips only (names)")
     args = ap.parse_args(argv)
     graph = loomgraph.load(args.graph)
-    threshold = float(graph.nodes["warn"].params.threshold)
+    spiking = [n for n in graph.nodes.values() if n.layer.name == "spiking"]
+    threshold = float(spiking[0].params.threshold)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     for clip in load_clips(args.clips):

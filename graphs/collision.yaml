@@ -10,6 +10,7 @@
 #   cue         expansion not explained by passing motion: d − |U| / (bearing · σ)
 #   adaptation  each pixel's steady cue (road and roadside parallax) adapts away
 #   membrane    Σ [cue − floor]+ on a leaky membrane, and the time to contact
+#   where       the centre of the pooled excitation: where the warning points
 #   nmp → spiking → alarm   thesis B3, B5, B6
 # The parameters marked "tuned" were chosen by leave-one-clip-out cross-validation with
 # examples/sweeps/collision_cv.yaml (docs/collision.md).
@@ -53,6 +54,12 @@ nodes:
       expansion: cue.expansion
       repeat: ego_motion.repeat
 
+  where:                    # the bearing of what the membrane pools (same floor)
+    layer: excitation_centre
+    params: {floor: 0.6}
+    inputs:
+      cue: adaptation.y
+
   nmp:                      # B3, eq. 3.23: NMP = 1 − exp(−MP / (β · n_cell))
     layer: nmp
     params: {activation: exponential, beta: 0.0084}   # tuned
@@ -78,3 +85,5 @@ outputs:
   ttc: membrane.ttc
   mp: membrane.mp
   scale: ego_motion.scale
+  bearing_x: where.bearing_x
+  bearing_y: where.bearing_y
