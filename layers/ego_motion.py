@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 from numba import njit
 
-from loomgraph import Layer, LayerParams, Port, param
+from loomgraph import Layer, LayerParams, Port, param, state_record
 
 _PRESETS = {"ultrafast": cv2.DISOPTICAL_FLOW_PRESET_ULTRAFAST,
             "fast": cv2.DISOPTICAL_FLOW_PRESET_FAST,
@@ -177,14 +177,27 @@ def _texture_weight(frame: np.ndarray, gain: float) -> np.ndarray:
     return np.minimum(cv2.magnitude(gx, gy) * np.float32(1.0 / gain), np.float32(1.0))
 
 
+# The numbers the layer keeps from frame to frame (float64, as the fit computes them).
+MEMORY = state_record(
+    started=np.float64,          # 1 once the first frame was seen, else 0
+    typical_change=np.float64,   # running mean |ΔL| of new frames (−1: none measured yet)
+    span=np.float64,             # frame intervals since the last new frame
+    scale=np.float64,            # the last new frame's fitted a, b, c, d, held on a repeat
+    rotation=np.float64,
+    shift_x=np.float64,
+    shift_y=np.float64,
+    ego_scale=np.float64,        # running mean of the fitted expansion (the ego-motion part)
+    ego_scale_started=np.float64)  # 1 once ego_scale holds an estimate, else 0
+
+
 def ego_motion_kernel(luminance, u, v, weight, warped, scale, rotation, shift_x, shift_y, repeat,
                       last, last_u, last_v, last_w, memory,
                       preset, gain, iterations, inlier_px, repeat_ratio, compensate, fit_scale,
                       scale_rate, support_spread):
     current = np.clip(luminance, 0.0, 255.0).astype(np.float32)
-    if memory[0] == 0.0:                                   # the first frame: nothing moved
+    if memory.started == 0.0:                              # the first frame: nothing moved
         last[...] = current
-        memory[0], memory[1], memory[2] = 1.0, -1.0, 1.0
+        memory.started, memory.typical_change, memory.span = 1.0, -1.0, 1.0
         for out in (u, v, last_u, last_v):
             out[...] = 0.0
         weight[...] = _texture_weight(current, gain)
@@ -194,19 +207,20 @@ def ego_motion_kernel(luminance, u, v, weight, warped, scale, rotation, shift_x,
         repeat[0] = True               # no motion has been measured yet
         return
     change = cv2.norm(current, last, cv2.NORM_L1) / current.size
-    typical = memory[1]
+    typical = memory.typical_change
     if typical > 0.0 and change < repeat_ratio * typical:
         # a repeated (or nearly repeated) frame, as frame-rate conversion leaves in many
         # clips: nothing new was seen, so the last motion estimate holds
-        memory[2] += 1.0
+        memory.span += 1.0
         u[...], v[...], weight[...] = last_u, last_v, last_w
         warped[...] = current
-        scale[0], rotation[0], shift_x[0], shift_y[0] = memory[3], memory[4], memory[5], memory[6]
+        scale[0], rotation[0] = memory.scale, memory.rotation
+        shift_x[0], shift_y[0] = memory.shift_x, memory.shift_y
         repeat[0] = True
         return
-    memory[1] = change if typical < 0.0 else 0.9 * typical + 0.1 * change
-    gap = memory[2]
-    memory[2] = 1.0
+    memory.typical_change = change if typical < 0.0 else 0.9 * typical + 0.1 * change
+    gap = memory.span
+    memory.span = 1.0
     h, w = current.shape
     if h < _MIN_SIDE or w < _MIN_SIDE:
         flow = np.zeros((h, w, 2), np.float32)
@@ -225,9 +239,10 @@ def ego_motion_kernel(luminance, u, v, weight, warped, scale, rotation, shift_x,
         p *= min(1.0, max(0.0, 2.0 * fit[4] / support_spread - 1.0))
     # the car's speed changes slowly, an object's approach quickly: only the slow part of the
     # fitted expansion is taken for ego-motion (warm start at the first estimate)
-    memory[7] = p[0] if memory[8] == 0.0 else memory[7] + scale_rate * (p[0] - memory[7])
-    memory[8] = 1.0
-    p[0] = min(p[0], memory[7])
+    memory.ego_scale = p[0] if memory.ego_scale_started == 0.0 else \
+        memory.ego_scale + scale_rate * (p[0] - memory.ego_scale)
+    memory.ego_scale_started = 1.0
+    p[0] = min(p[0], memory.ego_scale)
     residual_flow(fu, fv, p, compensate, u, v)
     # the last frame moved into the current frame's coordinates by the fitted field
     cx, cy = 0.5 * (w - 1), 0.5 * (h - 1)
@@ -238,7 +253,7 @@ def ego_motion_kernel(luminance, u, v, weight, warped, scale, rotation, shift_x,
     warped[...] = cv2.warpAffine(last, m, (w, h), flags=cv2.INTER_LINEAR,
                                  borderMode=cv2.BORDER_REPLICATE)
     scale[0], rotation[0], shift_x[0], shift_y[0] = p[0], p[1], p[2], p[3]
-    memory[3:7] = p
+    memory.scale, memory.rotation, memory.shift_x, memory.shift_y = p[0], p[1], p[2], p[3]
     repeat[0] = False
     last[...] = current
     last_u[...], last_v[...], last_w[...] = u, v, weight
@@ -313,7 +328,7 @@ class EgoMotion(Layer):
     def state_shapes(cls, params, context):
         frame = ((context.height, context.width), np.dtype(np.float32))
         return {"last": frame, "last_u": frame, "last_v": frame, "last_w": frame,
-                "memory": ((9,), np.dtype(np.float64))}
+                "memory": MEMORY}
 
     @classmethod
     def scratch_bytes(cls, params, context):

@@ -28,10 +28,11 @@ _PUBLIC = {
     "Layer": "loomgraph.model.layer", "LayerParams": "loomgraph.model.layer",
     "Context": "loomgraph.model.layer", "param": "loomgraph.model.layer",
     "Port": "loomgraph.model.ports", "Result": "loomgraph.engine.result",
+    "state_record": "loomgraph.model.state",
     "LoomgraphError": "loomgraph.model.errors",
 }
 __all__ = ["Graph", "Layer", "LayerParams", "Context", "Port", "Result", "LoomgraphError",
-           "load", "loads", "param", "__version__"]
+           "load", "loads", "param", "state_record", "__version__"]
 
 if TYPE_CHECKING:
     from .api.graph import Graph, load, loads
@@ -39,6 +40,7 @@ if TYPE_CHECKING:
     from .model.errors import LoomgraphError
     from .model.layer import Context, Layer, LayerParams, param
     from .model.ports import Port
+    from .model.state import state_record
 
 
 def __getattr__(name: str):

@@ -12,7 +12,7 @@ import loomgraph
 from .conftest import REPO
 
 PUBLIC = ["Graph", "Layer", "LayerParams", "Context", "Port", "Result", "LoomgraphError",
-          "load", "loads", "param"]
+          "load", "loads", "param", "state_record"]
 
 
 def test_the_public_names_are_there():

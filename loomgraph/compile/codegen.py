@@ -11,7 +11,8 @@ generated module uses is made by :class:`Names`, in one place:
 ``b{i}``       the array of buffer ``i``; ``h{i}`` its ring head (a local)
 ``s{i}_{d}``   the slot ``d`` frames behind head ``h{i}`` (a plain ring)
 ``x{n}``       graph input ``n`` (the chunk's frames); ``r{n}`` record ``n``
-``a{c}_{j}``   argument ``j`` of call ``c`` when it is an array or a constant
+``a{c}_{j}``   argument ``j`` of call ``c`` when it is an array or a constant (a state
+               record's one-element array: the kernel gets ``a{c}_{j}[0]``)
 ``p{c}``       the row form's ``part`` scratch of call ``c``
 ``v{i}``       the slot of one-slot buffer ``i`` (in a loop of segments)
 ``S{j}``       segment ``j`` of a long schedule (:mod:`loomgraph.compile.segments`)
@@ -148,7 +149,7 @@ class LoopSource:
                 bind_arg(arg, t="t",
                          view=lambda a, ci=ci: self.index(a.buffer, self.staging.read_offset(ci, a),
                                                           a.window),
-                         constant=lambda a, ci=ci, ai=ai: self._extra(Names.value(ci, ai), a.value))
+                         constant=lambda a, ci=ci, ai=ai: self._value(Names.value(ci, ai), a))
                 for ai, arg in enumerate(call.args)])
             if call.part is not None:
                 self.part_names.add(self._extra(Names.part(ci), call.part))
@@ -163,6 +164,13 @@ class LoopSource:
         self.arg_names.append(name)
         self.arg_values.append(value)
         return name
+
+    def _value(self, name: str, arg) -> str:
+        """The loop argument of an array or constant ``arg``; a state record is passed as its
+        one-element array and the kernel gets its element (Numba's parallel loops take no
+        record arguments)."""
+        self._extra(name, arg.value)
+        return f"{name}[0]" if arg.kind == "record" else name
 
     def buf(self, index: int) -> str:
         name = Names.buffer(index)

@@ -14,7 +14,7 @@ mirror and keep ``D`` slots.  A port of depth 1 is one slot, written in place
 zero, so a delayed value before the clip starts is 0.
 
 What a kernel argument is at a frame (a slot or window of a ring, the frame
-index, a state array or a constant) is :func:`bind_arg`, used by every executor.
+index, a state array or record, or a constant) is :func:`bind_arg`, used by every executor.
 
 Both executors (:mod:`loomgraph.engine.interpreter` and :mod:`loomgraph.compile.compiler`)
 run the same :class:`Plan`, so they move exactly the same data.
@@ -33,6 +33,7 @@ from loomgraph.model.layer import Context, kernel_args
 from loomgraph.model.rings import DEFAULT_MEMORY_LIMIT, ResourceError, check_memory, memory_limit, ring_nbytes  # noqa: F401
 from loomgraph.model.scheduler import buffer_depths
 from loomgraph.model.shapes import bind_port, bind_shape
+from loomgraph.model.state import is_record, record_view
 
 if TYPE_CHECKING:
     from loomgraph.model.graph import Graph
@@ -63,7 +64,10 @@ class PortBuffer:
 
 @dataclass
 class Arg:
-    """One kernel argument: ('buf', buffer, delay, window) | ('array', a) | ('t',) | ('const', v)."""
+    """One kernel argument: ('buf', buffer, delay, window) | ('array', a) | ('record', a) |
+    ('t',) | ('const', v).  A ``record`` is a layer's state record
+    (:mod:`loomgraph.model.state`), kept as a one-element array ``a``; the kernel receives
+    its element."""
 
     kind: str
     buffer: PortBuffer | None = None
@@ -136,12 +140,14 @@ def buffer_view(arg: Arg, heads: np.ndarray):
 def bind_arg(arg: Arg, *, view: Callable[[Arg], object], t, constant=None):
     """What a kernel argument is at one frame: ``view(arg)`` for a ring (``buf``),
     ``t`` for the frame index, else its value (``constant(arg)`` when given: the
-    compiler passes the name it gives the value)."""
+    compiler passes the name it gives the value); a state record's value is its record."""
     if arg.kind == "buf":
         return view(arg)
     if arg.kind == "t":
         return t
-    return constant(arg) if constant is not None else arg.value
+    if constant is not None:
+        return constant(arg)
+    return record_view(arg.value) if arg.kind == "record" else arg.value
 
 
 def _planned_rings(graph: Graph, context: Context):
@@ -195,7 +201,8 @@ def build_plan(graph: Graph, context: Context, records: dict[str, str | PortRef]
         for state_name in layer.state:
             if state_name not in state:
                 raise LoomgraphError(f"layer {layer.name!r}: initial_state() gave no array {state_name!r}")
-        state_args = {n: Arg("array", value=np.ascontiguousarray(state[n])) for n in layer.state}
+        state_args = {n: Arg("record" if is_record(state[n]) else "array",
+                             value=np.ascontiguousarray(state[n])) for n in layer.state}
         for arg in state_args.values():
             arg.initial = arg.value.copy()
         args = kernel_args(layer, inputs.values(), [Arg("buf", buffer=b) for b in outputs],

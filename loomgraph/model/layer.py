@@ -13,7 +13,10 @@ executors do the work.  It declares
   are never state: ask for them with an input ``window`` or a delay edge.
   State that grows with the frame size is declared by :meth:`Layer.state_shapes`
   (the zeros of those shapes are then the initial state), so that the memory
-  budget counts it without making it;
+  budget counts it without making it.  A few numbers kept across frames are one
+  *state record* (:func:`~loomgraph.model.state.state_record`): named, typed
+  fields that the kernel reads and writes by name (``memory.typical_change``),
+  not an array indexed by position;
 * ``scratch_bytes`` and ``kept_bytes`` (optional) — what a kernel allocates for
   itself beyond its ports and state: its temporaries during one call, and what a
   library keeps between calls (OpenCV's optical-flow pyramids), for the budget;
@@ -27,12 +30,14 @@ executors do the work.  It declares
 
   where each input is the current value (or, with a window, an array of the
   last ``window`` values, newest first), each output is an array to be
-  overwritten completely, ``t`` is the frame index (only when
-  ``uses_frame_index = True``) and ``constants`` is the tuple returned by
-  :meth:`Layer.constants`.  A kernel returns nothing.
+  overwritten completely, each state is its array (a state record: its record),
+  ``t`` is the frame index (only when ``uses_frame_index = True``) and
+  ``constants`` is the tuple returned by :meth:`Layer.constants`.  A kernel
+  returns nothing.
 
 A kernel may also be a plain Python function (for example one that calls
-OpenCV); such a graph runs on the step-by-step executor.
+OpenCV), assigned as it is (``kernel = my_kernel``, no ``staticmethod``); such
+a graph runs on the step-by-step executor.
 
 Optionally a layer also declares a *row form*, ``rows``: one or more
 :class:`RowPass` es that compute the same outputs a band of rows at a time.
@@ -54,6 +59,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from .ports import Port
+from .state import kernel_value
 
 
 def _declares(layer: type, method: str) -> bool:
@@ -86,8 +92,9 @@ def kernel_args(layer: type["Layer"], inputs, outputs, state: Mapping[str, Any],
     calling convention: ``*inputs, *outputs, *state (in layer.state's order), [t,]
     *constants``.  A row pass takes ``(y0, y1, part, *these)`` and a finish
     ``(part, *these)``.  ``state`` maps each state name to its value; ``t`` is
-    passed only when the layer uses the frame index."""
-    args = [*inputs, *outputs, *(state[name] for name in layer.state)]
+    passed only when the layer uses the frame index; a state record (an array of shape
+    ``()`` with named fields, :mod:`loomgraph.model.state`) is passed as its record."""
+    args = [*inputs, *outputs, *(kernel_value(state[name]) for name in layer.state)]
     if layer.uses_frame_index:
         args.append(t)
     args += list(constants)

@@ -1,0 +1,56 @@
+"""State records: a layer's per-run numbers as named, typed fields.
+
+A layer that keeps a few numbers across frames (a running mean, a counter, a "started" flag)
+declares them as one *state record* instead of an array indexed by position::
+
+    MEMORY = state_record(started=np.float64, typical_change=np.float64, count=np.int64)
+
+    class MyLayer(Layer):
+        state = ("memory",)
+
+        @classmethod
+        def state_shapes(cls, params, context):
+            return {"memory": MEMORY}
+
+and its kernel reads and writes the fields by name, ``memory.typical_change``, both as plain
+Python and under Numba (``@njit``, ``cache=True``).  A record is a state entry of shape
+``()`` with named fields (a structured numpy dtype); it starts at zero in every field unless
+the layer's ``initial_state`` gives it other values.  Each field keeps its own dtype, so the
+arithmetic is exactly that of the same numbers kept in an array of that dtype.
+
+How a record reaches a kernel is :func:`kernel_value` (called from the step-by-step executor
+and the testing helpers): a ``numpy.record`` viewing the state's memory, whose fields read and
+write by attribute.  The compiled loop passes the state as a one-element array and hands the
+kernel its element (Numba's record, again a view), because Numba's parallel loops do not take
+record arguments.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def state_record(**fields) -> tuple[tuple[()], np.dtype]:
+    """The ``(shape, dtype)`` of a state record with ``fields`` (name → numpy scalar type, in
+    order), for :meth:`~loomgraph.model.layer.Layer.state_shapes`."""
+    if not fields:
+        raise ValueError("a state record needs at least one field")
+    return (), np.dtype([(name, np.dtype(kind)) for name, kind in fields.items()])
+
+
+def is_record(value) -> bool:
+    """True if the state value ``value`` is a state record: an array of shape ``()`` with
+    named fields."""
+    return isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.names is not None
+
+
+def record_view(value: np.ndarray) -> np.record:
+    """The record held by the state array ``value`` (shape ``()``, or the one-element array
+    a plan keeps it in), as a view: writing a field writes the state."""
+    return value.reshape(()).view(np.recarray)[()]
+
+
+def kernel_value(value):
+    """What a kernel receives for the state value ``value``: its record when it is a state
+    record, else the value itself."""
+    return record_view(value) if is_record(value) else value
