@@ -177,10 +177,10 @@ def test_the_typical_change_is_a_running_mean_weighted_to_the_past():
     for level in (0.0, 10.0, 30.0):
         out = outputs(step, np.full((8, 8), level, np.float32))
     assert not out["repeat"]
-    assert step.state["memory"][1] == pytest.approx(11.0)
+    assert float(step.state["memory"]["typical_change"]) == pytest.approx(11.0)
     # a change below 0.3 × 11 is a repeat and leaves the typical change as it was
     out = outputs(step, np.full((8, 8), 33.0, np.float32))
-    assert out["repeat"] and step.state["memory"][1] == pytest.approx(11.0)
+    assert out["repeat"] and float(step.state["memory"]["typical_change"]) == pytest.approx(11.0)
 
 
 def test_the_first_flow_after_a_repeat_is_divided_by_the_frames_it_spans():
@@ -195,4 +195,4 @@ def test_the_first_flow_after_a_repeat_is_divided_by_the_frames_it_spans():
     assert [o["repeat"] for o in out] == [True, False, True, False]
     assert out[3]["shift_x"] == pytest.approx(1.0, abs=0.25)
     assert out[3]["shift_y"] == pytest.approx(1.0, abs=0.25)
-    assert step.state["memory"][2] == 1.0            # the span starts again
+    assert float(step.state["memory"]["span"]) == 1.0     # the span starts again

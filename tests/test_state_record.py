@@ -1,0 +1,109 @@
+"""A layer's state record (named, typed fields) reaches its kernel by name on every path:
+the compiled loop (serial and pipelined), the step-by-step executor, the kernels' Python
+source, and a plain-Python kernel; a run starts again from the record's initial values."""
+
+import numpy as np
+from numba import njit
+
+import loomgraph
+from loomgraph import Layer, Port, state_record
+from loomgraph.compile import compiler
+from loomgraph.engine.plan import build_plan
+from loomgraph.model.registry import default_registry
+from loomgraph.testing import check_layer
+
+from .test_compiler import unit_cost_pipeline
+
+TALLY = state_record(frames=np.int64, total=np.float64, seen_bright=np.bool_)
+
+
+@njit(cache=True, nogil=True)
+def _tally(x, mean, frames, bright, memory):
+    memory.frames += 1
+    memory.total += x[0, 0]
+    if x[0, 0] > 100.0:
+        memory.seen_bright = True
+    mean[0] = memory.total / memory.frames
+    frames[0] = memory.frames
+    bright[0] = memory.seen_bright
+
+
+def _tally_python(x, mean, frames, bright, memory):
+    _tally.py_func(x, mean, frames, bright, memory)
+
+
+class _Tally(Layer):
+    """Running mean of the top-left pixel, the frame count and whether it was ever bright."""
+
+    inputs = {"x": Port("frame")}
+    outputs = {"mean": Port("scalar"), "frames": Port("scalar"), "bright": Port("flag")}
+    state = ("memory",)
+
+    @classmethod
+    def state_shapes(cls, params, context):
+        return {"memory": TALLY}
+
+
+class Tally(_Tally):
+    name = "tally_jitted"
+    kernel = _tally
+
+
+class TallyPython(_Tally):
+    name = "tally_python"
+    kernel = _tally_python        # a plain function, assigned as it is
+
+
+GRAPH = """loomgraph: 1
+name: tally
+fps: 30
+size: [6, 8]
+inputs: {luminance: frame}
+nodes:
+  gain: {layer: scale, params: {gain: 2.0}, inputs: {x: luminance}}
+  t: {layer: LAYER, inputs: {x: gain.y}}
+outputs: {mean: t.mean}
+"""
+PROBES = ["t.mean", "t.frames", "t.bright"]
+
+
+def _graph(layer):
+    registry = default_registry().copy()
+    registry.register(layer, "tests")
+    return loomgraph.loads(GRAPH.replace("LAYER", layer.name), registry=registry)
+
+
+def _frames():
+    frames = np.zeros((9, 6, 8), np.float32)
+    frames[:, 0, 0] = [3.5, 10.0, 70.25, 1.0, 0.0, 12.5, 80.0, 7.0, 2.0]
+    return frames
+
+
+def _expected(frames):
+    x = 2.0 * frames[:, 0, 0].astype(np.float64)
+    count = np.arange(1, len(x) + 1)
+    return {"t.mean": np.cumsum(x) / count, "t.frames": count.astype(np.float64),
+            "t.bright": np.maximum.accumulate(x > 100.0)}
+
+
+def _check(probes, expected):
+    for name, values in expected.items():
+        np.testing.assert_array_equal(probes[name].reshape(-1), values, err_msg=name)
+
+
+def test_a_state_record_is_read_and_written_by_name_on_every_path():
+    check_layer(Tally)
+    check_layer(TallyPython)
+    frames = _frames()
+    expected = _expected(frames)
+    graph = _graph(Tally)
+    for mode in ("compiled", "interpreted", "python"):
+        for _ in range(2):        # a second run starts from the record's zeros again
+            _check(graph.run(frames, probes=PROBES, mode=mode).probes, expected)
+    plan = build_plan(graph, graph.context(fps=30, size=(6, 8)), {p: p for p in PROBES})
+    executor = compiler.compile_plan(plan, strategy=unit_cost_pipeline(plan))
+    assert "prange" in executor.source
+    out = [executor([frames[:4]], 0), executor([frames[4:]], 4)]
+    _check({p: np.concatenate([o[p] for o in out]) for p in PROBES}, expected)
+    python = _graph(TallyPython)
+    _check(python.run(frames, probes=PROBES, mode="interpreted").probes, expected)
