@@ -12,6 +12,7 @@ from loomgraph.engine.plan import build_plan
 from loomgraph.model.registry import default_registry
 from loomgraph.testing import check_layer
 
+from .conftest import REPO
 from .test_compiler import unit_cost_pipeline
 
 TALLY = state_record(frames=np.int64, total=np.float64, seen_bright=np.bool_)
@@ -61,8 +62,8 @@ size: [6, 8]
 inputs: {luminance: frame}
 nodes:
   gain: {layer: scale, params: {gain: 2.0}, inputs: {x: luminance}}
-  t: {layer: LAYER, inputs: {x: gain.y}}
-outputs: {mean: t.mean}
+  t: {layer: LAYER, inputs: {INPUT: gain.y}}
+outputs: {out: t.OUTPUT}
 """
 PROBES = ["t.mean", "t.frames", "t.bright"]
 
@@ -70,7 +71,8 @@ PROBES = ["t.mean", "t.frames", "t.bright"]
 def _graph(layer):
     registry = default_registry().copy()
     registry.register(layer, "tests")
-    return loomgraph.loads(GRAPH.replace("LAYER", layer.name), registry=registry)
+    text = GRAPH.replace("LAYER", layer.name).replace("INPUT", next(iter(layer.inputs)))
+    return loomgraph.loads(text.replace("OUTPUT", next(iter(layer.outputs))), registry=registry)
 
 
 def _frames():
@@ -107,3 +109,15 @@ def test_a_state_record_is_read_and_written_by_name_on_every_path():
     _check({p: np.concatenate([o[p] for o in out]) for p in PROBES}, expected)
     python = _graph(TallyPython)
     _check(python.run(frames, probes=PROBES, mode="interpreted").probes, expected)
+
+
+def test_the_readme_example_of_a_state_record_works():
+    readme = (REPO / "README.md").read_text()
+    start = readme.index("```python", readme.index("A plain Python kernel with a state record"))
+    source = readme[start + len("```python"):readme.index("```\n", start + 3)]
+    space: dict = {}
+    exec(compile(source, "README.md", "exec"), space)
+    layer = space["RelativeChange"]
+    check_layer(layer)
+    result = _graph(layer).run(_frames() + 1.0, probes=["t.ratio"], mode="interpreted")
+    assert np.isfinite(result.probes["t.ratio"]).all()
