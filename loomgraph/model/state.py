@@ -16,11 +16,13 @@ and its kernel reads and writes the fields by name, ``memory.typical_change``, b
 Python and under Numba (``@njit``, ``cache=True``).  A record is a state entry of shape
 ``()`` with named fields (a structured numpy dtype); it starts at zero in every field unless
 the layer's ``initial_state`` gives it other values.  Each field keeps its own dtype, so the
-arithmetic is exactly that of the same numbers kept in an array of that dtype.
+arithmetic is exactly that of the same numbers kept in an array of that dtype.  The record's
+type is part of the kernel's Numba signature: a record with other fields compiles (and
+caches) a new specialisation beside the old one.
 
-How a record reaches a kernel is :func:`kernel_value` (called from the step-by-step executor
-and the testing helpers): a ``numpy.record`` viewing the state's memory, whose fields read and
-write by attribute.  The compiled loop passes the state as a one-element array and hands the
+A kernel called from Python (the step-by-step executor, the testing helpers) receives
+:func:`record_view`: a ``numpy.record`` viewing the state's memory, whose fields read and write
+by attribute.  The compiled loop passes the state as a one-element array and hands the
 kernel its element (Numba's record, again a view), because Numba's parallel loops do not take
 record arguments.
 """
@@ -32,10 +34,11 @@ import numpy as np
 
 def state_record(**fields) -> tuple[tuple[()], np.dtype]:
     """The ``(shape, dtype)`` of a state record with ``fields`` (name → numpy scalar type, in
-    order), for :meth:`~loomgraph.model.layer.Layer.state_shapes`."""
+    order; laid out as a C struct, each field aligned), for
+    :meth:`~loomgraph.model.layer.Layer.state_shapes`."""
     if not fields:
         raise ValueError("a state record needs at least one field")
-    return (), np.dtype([(name, np.dtype(kind)) for name, kind in fields.items()])
+    return (), np.dtype([(name, np.dtype(kind)) for name, kind in fields.items()], align=True)
 
 
 def is_record(value) -> bool:
