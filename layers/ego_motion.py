@@ -170,11 +170,23 @@ def residual_flow(fu, fv, p, compensate, ru, rv):
                 rv[i, j] = fv[i, j]
 
 
+def _aligned_empty(shape: tuple[int, ...]) -> np.ndarray:
+    """An uninitialised float32 array whose data starts on a 64-byte boundary."""
+    size = math.prod(shape) * 4
+    raw = np.empty(size + 64, np.uint8)
+    start = -raw.ctypes.data % 64
+    return raw[start:start + size].view(np.float32).reshape(shape)
+
+
 def _texture_weight(frame: np.ndarray, gain: float) -> np.ndarray:
-    """Confidence of the flow at each pixel: gradient magnitude / gain, capped at 1."""
+    """Confidence of the flow at each pixel: gradient magnitude / gain, capped at 1.  The
+    magnitude is written into a 64-byte-aligned array: OpenCV's ``magnitude`` rounds the
+    pixels before its output's first 32-byte boundary otherwise than the rest, so into an
+    array of its own making the last bit of a pixel depended on where the heap put it."""
     gx = cv2.Sobel(frame, cv2.CV_32F, 1, 0, ksize=3)
     gy = cv2.Sobel(frame, cv2.CV_32F, 0, 1, ksize=3)
-    return np.minimum(cv2.magnitude(gx, gy) * np.float32(1.0 / gain), np.float32(1.0))
+    magnitude = cv2.magnitude(gx, gy, _aligned_empty(gx.shape))
+    return np.minimum(magnitude * np.float32(1.0 / gain), np.float32(1.0))
 
 
 # The numbers the layer keeps from frame to frame (float64, as the fit computes them).

@@ -196,3 +196,11 @@ def test_the_first_flow_after_a_repeat_is_divided_by_the_frames_it_spans():
     assert out[3]["shift_x"] == pytest.approx(1.0, abs=0.25)
     assert out[3]["shift_y"] == pytest.approx(1.0, abs=0.25)
     assert float(step.state["memory"]["span"]) == 1.0     # the span starts again
+
+
+def test_the_texture_weight_does_not_depend_on_where_the_heap_puts_it():
+    # OpenCV's magnitude rounds by its output's alignment: kept results shift the heap
+    from loomgraph.layers.ego_motion import _texture_weight
+    frame = np.clip(texture(96, 128), 0, 255)
+    kept = [_texture_weight(frame, 80.0) for _ in range(8)]
+    assert all(np.array_equal(kept[0], w) for w in kept)
