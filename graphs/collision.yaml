@@ -4,6 +4,7 @@
 # readout (a pooled excitation on a leaky membrane, B3 NMP, B5 spiking, B6 alarm) but
 # replaces the photoreceptor's frame difference, which ego-motion floods, by a looming cue
 # measured on ego-motion-compensated optical flow:
+#   scene_cut   a jump of the whole frame (a new shot, or a flash): no flow across it
 #   ego_motion  dense DIS flow; a robust similarity fit (the camera's own image motion)
 #               is subtracted (only when it rests on texture spread over the frame, not
 #               on one object on a plain background); repeated frames are detected and held
@@ -24,12 +25,19 @@ inputs:
   luminance: frame
 
 nodes:
+  scene_cut:
+    layer: scene_cut
+    params: {statistic: correlation, min_change: 0.15, ratio: 2, min_shot: 0.5}   # docs/robustness.md
+    inputs:
+      luminance: luminance
+
   ego_motion:
     layer: ego_motion
     params: {preset: ultrafast, texture_gain: 80, inlier_px: 1.0, iterations: 4, scale_tau: 3,
              support_spread: 0.25}   # tuned: texture_gain
     inputs:
       luminance: luminance
+      cut: scene_cut.cut
 
   cue:
     layer: looming_cue
@@ -87,3 +95,4 @@ outputs:
   scale: ego_motion.scale
   bearing_x: where.bearing_x
   bearing_y: where.bearing_y
+  cut: scene_cut.cut

@@ -202,11 +202,25 @@ MEMORY = state_record(
     ego_scale_started=np.float64)  # 1 once ego_scale holds an estimate, else 0
 
 
-def ego_motion_kernel(luminance, u, v, weight, warped, scale, rotation, shift_x, shift_y, repeat,
-                      last, last_u, last_v, last_w, memory,
+def ego_motion_kernel(luminance, cut, u, v, weight, warped, scale, rotation, shift_x, shift_y,
+                      repeat, last, last_u, last_v, last_w, memory,
                       preset, gain, iterations, inlier_px, repeat_ratio, compensate, fit_scale,
                       scale_rate, support_spread):
     current = np.clip(luminance, 0.0, 255.0).astype(np.float32)
+    if cut[0] and memory.started != 0.0:
+        # a new shot (or a flash that changes the whole frame): no motion is measured across
+        # it.  The last estimate holds, as on a repeated frame; the next flow is measured
+        # from this frame, inside the new shot, and the running estimates (the typical
+        # change, the ego-motion expansion) start afresh there
+        memory.typical_change, memory.ego_scale_started = -1.0, 0.0
+        u[...], v[...], weight[...] = last_u, last_v, last_w
+        warped[...] = current
+        scale[0], rotation[0] = memory.scale, memory.rotation
+        shift_x[0], shift_y[0] = memory.shift_x, memory.shift_y
+        repeat[0] = True
+        last[...] = current
+        memory.span = 1.0
+        return
     if memory.started == 0.0:                              # the first frame: nothing moved
         last[...] = current
         memory.started, memory.typical_change, memory.span = 1.0, -1.0, 1.0
@@ -295,7 +309,9 @@ class EgoMotion(Layer):
     """
 
     name = "ego_motion"
-    inputs = {"luminance": Port("frame", "luminance L(t), grey levels 0..255")}
+    inputs = {"luminance": Port("frame", "luminance L(t), grey levels 0..255"),
+              "cut": Port("flag", "true on a scene cut: no motion is measured across it; "
+                                  "the last estimate holds, as on a repeat", optional=True)}
     outputs = {"u": Port("frame", "residual flow, x component, px/frame"),
                "v": Port("frame", "residual flow, y component, px/frame"),
                "weight": Port("frame", "confidence of the flow (texture), 0..1"),

@@ -87,12 +87,8 @@ XFAIL = {
         "measured: an alarm on the cut's frame (frame 30), though the cut is flagged",
     ("collision", "fps", "loom"): "measured: no alarm at 15 fps (NMP peak 0.97, a single "
                                   "spike); alarms at 30 and 60 fps",
-    ("collision", "fps", "approach"): "measured: no alarm at 15 fps (NMP peak 0.62); TP at 30 "
-                                      "and 60 fps",
     ("collision", "rate", "loom-half_rate"): "measured: no alarm (NMP peak 0.91, one "
                                                "spike)",
-    ("collision", "rate", "approach-half_rate"): "measured: no alarm (NMP peak 0.76, one "
-                                                   "spike)",
     ("collision", "dim", "loom"): "measured: premature alarm at frame 6 of 96, while the disk "
                                   "stands still on the noisy background",
     ("collision", "noise", "loom"): "measured: premature alarm at frame 25 of 96, while the "
@@ -111,10 +107,6 @@ XFAIL = {
                                                    "60 fps (quiet at 30 fps)",
     ("collision", "fills", "truck_pulls_away-30"): "measured: alarm at frame 10 of 75",
     ("collision", "fills", "truck_pulls_away-60"): "measured: alarm at frame 17 of 150",
-    ("collision", "cut", "texture_to_loom"): "measured: no alarm on the loom after a cut from "
-                                             "a panning photograph (alone: frame 95)",
-    ("collision", "cut", "disk_to_road"): "measured: alarm 2 frames after the cut",
-    ("collision", "cut", "loom_to_recede"): "measured: alarm 1 frame after the cut",
     ("collision", "frames", "approach-drop_frames"): "measured: premature alarm at frame 11 "
                                                      "(contact 90)",
     ("collision", "frames", "road-drop_frames"): "measured: alarm at frame 11 of 75",

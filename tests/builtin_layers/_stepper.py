@@ -3,6 +3,7 @@
 import numpy as np
 
 from loomgraph.model.layer import Context
+from loomgraph.model.shapes import bind_port
 from loomgraph.testing import call_kernel
 
 
@@ -14,5 +15,10 @@ class Stepper:
         self.state = layer.initial_state(self.params, self.ctx)
 
     def __call__(self, *inputs):
-        return call_kernel(self.layer, self.params, self.ctx,
-                           [np.asarray(i) for i in inputs], state=self.state)
+        """One frame; optional inputs left off the end get what an unconnected port gets
+        (zeros, ``False`` for flags)."""
+        given = [np.asarray(i) for i in inputs]
+        for port in list(self.layer.inputs.values())[len(given):]:
+            if port.optional:
+                given.append(np.zeros(bind_port(port, self.ctx.height, self.ctx.width), port.dtype))
+        return call_kernel(self.layer, self.params, self.ctx, given, state=self.state)

@@ -204,3 +204,18 @@ def test_the_texture_weight_does_not_depend_on_where_the_heap_puts_it():
     frame = np.clip(texture(96, 128), 0, 255)
     kept = [_texture_weight(frame, 80.0) for _ in range(8)]
     assert all(np.array_equal(kept[0], w) for w in kept)
+
+
+def test_no_motion_is_measured_across_a_scene_cut():
+    step = Stepper(EgoMotion)
+    base = np.clip(texture(), 0, 255)
+    moved = np.clip(nd_shift(base, (0.0, 1.0), mode="reflect"), 0, 255)
+    other = np.clip(texture(seed=7), 0, 255)
+    other_moved = np.clip(nd_shift(other, (0.0, -2.0), mode="reflect"), 0, 255)
+    outputs(step, base)
+    first = outputs(step, moved)
+    yes, no = np.array([True]), np.array([False])
+    u, v, weight, warped, scale, rotation, sx, sy, repeat = step(other, yes)
+    assert repeat[0] and np.array_equal(u, first["u"]) and sx[0] == first["shift_x"]
+    after = outputs(step, other_moved)     # measured from the cut's frame: −2 px, not a jump
+    assert not after["repeat"] and after["shift_x"] == pytest.approx(-2.0, abs=0.3)
