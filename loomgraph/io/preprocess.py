@@ -102,6 +102,7 @@ def _preprocess(frames: Iterable[np.ndarray], target: tuple[int, int] | None, mo
 
 
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
+_LEVEL_SLACK = 1e-3           # grey levels a float frame may overshoot 0..255 unwarned
 
 
 def _beyond_float32(frame: np.ndarray) -> bool:
@@ -187,7 +188,8 @@ def _check_values(chunk: np.ndarray, start: int, source_name: str, warned: list[
     if "range" not in warned:
         flat = chunk.reshape(len(chunk), -1)
         low, high = flat.min(axis=1), flat.max(axis=1)
-        outside = (low < 0.0) | (high > 255.0)
+        # a thousandth of a grey level of slack: float rounding in resampling, not content
+        outside = (low < -_LEVEL_SLACK) | (high > 255.0 + _LEVEL_SLACK)
         if outside.any():
             warned.append("range")
             first = int(np.flatnonzero(outside)[0])

@@ -138,6 +138,8 @@ def test_levels_outside_0_255_warn_once_naming_the_range(tpm, low, high, how):
 
 def test_levels_within_0_255_do_not_warn(tpm):
     frames = np.linspace(0.0, 255.0, 6 * 8 * 10).reshape(6, 8, 10)
+    frames[1, 0, 0] = 255.0 + 1e-5     # float rounding of a resampled white, not content
+    frames[2, 0, 0] = -1e-5
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         tpm.run(frames, size=(8, 10))
