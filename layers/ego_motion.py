@@ -202,6 +202,16 @@ MEMORY = state_record(
     ego_scale_started=np.float64)  # 1 once ego_scale holds an estimate, else 0
 
 
+def _hold(current, u, v, weight, warped, scale, rotation, shift_x, shift_y, repeat,
+          last_u, last_v, last_w, memory):
+    """The outputs of a frame that measures no motion: the last estimate, held."""
+    u[...], v[...], weight[...] = last_u, last_v, last_w
+    warped[...] = current
+    scale[0], rotation[0] = memory.scale, memory.rotation
+    shift_x[0], shift_y[0] = memory.shift_x, memory.shift_y
+    repeat[0] = True
+
+
 def ego_motion_kernel(luminance, cut, u, v, weight, warped, scale, rotation, shift_x, shift_y,
                       repeat, last, last_u, last_v, last_w, memory,
                       preset, gain, iterations, inlier_px, repeat_ratio, compensate, fit_scale,
@@ -213,11 +223,8 @@ def ego_motion_kernel(luminance, cut, u, v, weight, warped, scale, rotation, shi
         # from this frame, inside the new shot, and the running estimates (the typical
         # change, the ego-motion expansion) start afresh there
         memory.typical_change, memory.ego_scale_started = -1.0, 0.0
-        u[...], v[...], weight[...] = last_u, last_v, last_w
-        warped[...] = current
-        scale[0], rotation[0] = memory.scale, memory.rotation
-        shift_x[0], shift_y[0] = memory.shift_x, memory.shift_y
-        repeat[0] = True
+        _hold(current, u, v, weight, warped, scale, rotation, shift_x, shift_y, repeat,
+              last_u, last_v, last_w, memory)
         last[...] = current
         memory.span = 1.0
         return
@@ -238,11 +245,8 @@ def ego_motion_kernel(luminance, cut, u, v, weight, warped, scale, rotation, shi
         # a repeated (or nearly repeated) frame, as frame-rate conversion leaves in many
         # clips: nothing new was seen, so the last motion estimate holds
         memory.span += 1.0
-        u[...], v[...], weight[...] = last_u, last_v, last_w
-        warped[...] = current
-        scale[0], rotation[0] = memory.scale, memory.rotation
-        shift_x[0], shift_y[0] = memory.shift_x, memory.shift_y
-        repeat[0] = True
+        _hold(current, u, v, weight, warped, scale, rotation, shift_x, shift_y, repeat,
+              last_u, last_v, last_w, memory)
         return
     memory.typical_change = change if typical < 0.0 else 0.9 * typical + 0.1 * change
     gap = memory.span
