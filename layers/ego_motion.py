@@ -220,9 +220,11 @@ def ego_motion_kernel(luminance, cut, u, v, weight, warped, scale, rotation, shi
     if cut[0] and memory.started != 0.0:
         # a new shot (or a flash that changes the whole frame): no motion is measured across
         # it.  The last estimate holds, as on a repeated frame; the next flow is measured
-        # from this frame, inside the new shot, and the running estimates (the typical
-        # change, the ego-motion expansion) start afresh there
-        memory.typical_change, memory.ego_scale_started = -1.0, 0.0
+        # from this frame, inside the new shot, whose typical change is measured afresh.
+        # The slow ego-motion expansion is kept: night lights and tunnel lamps also pass for
+        # cuts, and restarting it from one frame's fit there costs more than a true cut's
+        # first frames do
+        memory.typical_change = -1.0
         _hold(current, u, v, weight, warped, scale, rotation, shift_x, shift_y, repeat,
               last_u, last_v, last_w, memory)
         last[...] = current

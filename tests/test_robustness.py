@@ -107,6 +107,9 @@ XFAIL = {
                                                    "60 fps (quiet at 30 fps)",
     ("collision", "fills", "truck_pulls_away-30"): "measured: alarm at frame 10 of 75",
     ("collision", "fills", "truck_pulls_away-60"): "measured: alarm at frame 17 of 150",
+    ("collision", "cut", "disk_to_road"): "measured: alarm 2 frames after the cut: the "
+        "slow ego-motion expansion is kept across a cut (from the shot before, where the "
+        "camera stood), so the road's forward expansion stays in the residual at first",
     ("collision", "frames", "approach-drop_frames"): "measured: premature alarm at frame 11 "
                                                      "(contact 90)",
     ("collision", "frames", "road-drop_frames"): "measured: alarm at frame 11 of 75",
