@@ -1,7 +1,7 @@
 """The command line fuzzed at benchmark size: how many hostile argument vectors, what exit codes.
 
     python -m loomgraph.benchmarks.fuzz [--examples 10000] [--seed 0] [--time-bound 120]
-                                        [--json FILE]
+                                        [--json FILE [--resume]]
 
 Each example is an argument vector for one ``loomgraph`` command, drawn by Hypothesis from
 the parser itself (every command, a random subset of its flags; numbers in every spelling,
@@ -16,8 +16,13 @@ output captured.  An example *violates* the command line's contract when it
 * exits 2 without exactly one ``loomgraph: error:`` line, or with ``-q`` prints more.
 
 The report gives the examples run, each command's exit codes, the violations with their
-argument vectors, and the time taken; ``--json`` writes it as JSON too.  The exit status is
-1 when there was a violation.  ``tests/reliability/test_fuzz_cli.py`` runs the same cases at
+argument vectors, and the time taken; ``--json`` writes it as JSON too, and rewrites it
+(atomically: a temporary file renamed over it) after every example while the run goes on,
+with ``"complete": false`` until the last one, so a run that is stopped leaves the report of
+the examples it ran.  ``--resume`` continues such a partial report: with the same seed the
+same argument vectors are drawn again, the ones already run are drawn but not called (the
+last one is checked against the report), and the counts go on from the report's.  The exit
+status is 1 when there was a violation.  ``tests/reliability/test_fuzz_cli.py`` runs the same cases at
 CI size (150 derandomized examples) and fails on the first violation.
 """
 
@@ -245,34 +250,91 @@ def violation(command: str, argv: list[str], code: int | str, err: str) -> str |
     return None
 
 
-def fuzz(examples: int, seed: int | None, time_bound: float, root: Path) -> dict:
-    """Run ``examples`` drawn argument vectors in ``root`` (the working folder); the report."""
+class ResumeMismatch(Exception):
+    """The partial report does not continue this run (another seed, another draw)."""
+
+
+def write_atomically(path: Path, report: dict) -> None:
+    """Write ``report`` as JSON to ``path`` so that a reader (or a stopped run) only ever
+    sees a whole report: a temporary file beside it, renamed over it."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(report, indent=1))
+    os.replace(tmp, path)
+
+
+def _report(outcomes: dict, violations: list, seconds: float, *, seed, requested: int,
+            last_argv, complete: bool) -> dict:
+    return {"examples": sum(sum(c.values()) for c in outcomes.values()),
+            "examples_requested": requested, "seed": seed, "complete": complete,
+            "seconds": round(seconds, 1),
+            "exit_codes": {k: dict(sorted(v.items())) for k, v in sorted(outcomes.items())},
+            "violations": violations, "last_argv": last_argv}
+
+
+def fuzz(examples: int, seed: int | None, time_bound: float, root: Path,
+         progress: Path | None = None, resume: dict | None = None) -> dict:
+    """Run ``examples`` drawn argument vectors in ``root`` (the working folder); the report.
+
+    ``progress``: a file the report so far is written to (atomically) after every example.
+    ``resume``: a partial report of the same run (same seed and size) to continue: its
+    examples are drawn again but not run, and its counts are carried on."""
     paths, outs = hostile_paths(root), hostile_outs(root)
     parsers = commands()
     outcomes: dict[str, dict[str, int]] = {}
     violations: list[dict] = []
+    skip, last_argv, earlier_s = 0, None, 0.0
+    if resume is not None:
+        if resume.get("seed") != seed or resume.get("examples_requested") != examples:
+            raise ResumeMismatch(
+                f"the report was made with --seed {resume.get('seed')} --examples "
+                f"{resume.get('examples_requested')}; resume with the same ones")
+        outcomes = {k: dict(v) for k, v in resume["exit_codes"].items()}
+        violations = list(resume["violations"])
+        skip, last_argv = resume["examples"], resume.get("last_argv")
+        earlier_s = resume["seconds"]
+    drawn, mismatch = 0, []
     start = time.monotonic()
+
+    def report(complete: bool) -> dict:
+        return _report(outcomes, violations, earlier_s + time.monotonic() - start, seed=seed,
+                       requested=examples, last_argv=last_argv, complete=complete)
 
     @settings(max_examples=examples, deadline=None, database=None,
               derandomize=seed is None, suppress_health_check=list(HealthCheck))
     @given(st.data())
     def one(data):
+        nonlocal drawn, last_argv
+        if mismatch:                          # not the same run: draw no more (see below)
+            return
         command = data.draw(st.sampled_from(sorted(parsers)))
         argv = draw_argv(data.draw, command, parsers[command], paths, outs)
+        drawn += 1
+        # the working folder is a fresh temporary one in each run: compared without it
+        portable = [a.replace(str(root), "$ROOT") for a in argv]
+        if drawn < skip:                      # run before the resumed report was written
+            return
+        if drawn == skip:
+            if portable != last_argv:     # raised after the run: Hypothesis would shrink it
+                mismatch.append(f"example {drawn} is drawn as {portable}, the report's last "
+                                f"one was {last_argv}: not the same run")
+            return
         code, err = call(argv, time_bound)
         counts = outcomes.setdefault(command, {})
         counts[str(code)] = counts.get(str(code), 0) + 1
         wrong = violation(command, argv, code, err)
         if wrong:
             violations.append({"argv": argv, "violation": wrong, "stderr": err[-2000:]})
+        last_argv = portable
+        if progress is not None:
+            write_atomically(progress, report(complete=False))
 
     if seed is not None:
         one = seeded(seed)(one)
     one()
-    return {"examples": sum(sum(c.values()) for c in outcomes.values()),
-            "seconds": round(time.monotonic() - start, 1),
-            "exit_codes": {k: dict(sorted(v.items())) for k, v in sorted(outcomes.items())},
-            "violations": violations}
+    if mismatch:
+        raise ResumeMismatch(mismatch[0])
+    return report(complete=True)
 
 
 def print_report(report: dict) -> None:
@@ -295,20 +357,40 @@ def main(argv: list[str] | None = None) -> int:
                         help="draw at random from this seed (default: derandomized)")
     parser.add_argument("--time-bound", type=float, default=TIME_BOUND_S,
                         help="seconds one call may take before it counts as a hang")
-    parser.add_argument("--json", type=Path, help="also write the report here as JSON")
+    parser.add_argument("--json", type=Path,
+                        help="also write the report here as JSON (rewritten after every "
+                             "example, so a stopped run leaves a partial report)")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue the partial report in --json FILE (same --seed and "
+                             "--examples) instead of starting over")
     args = parser.parse_args(argv)
     if args.examples < 1:
         parser.error("--examples must be at least 1")
+    resume = None
+    if args.resume:
+        if args.json is None:
+            parser.error("--resume continues the report of --json FILE; give --json")
+        try:
+            resume = json.loads(args.json.read_text())
+        except (OSError, ValueError) as exc:
+            parser.error(f"--resume: cannot read the report {args.json}: {exc}")
+        if resume.get("complete"):
+            print_report(resume)
+            return 1 if resume["violations"] else 0
+    json_out = args.json.resolve() if args.json else None
     here = os.getcwd()
     with tempfile.TemporaryDirectory(prefix="loomgraph-fuzz-") as tmp:
         os.chdir(tmp)                 # relative outputs ("out") land in the scratch folder
         try:
-            report = fuzz(args.examples, args.seed, args.time_bound, Path(tmp))
+            report = fuzz(args.examples, args.seed, args.time_bound, Path(tmp),
+                          progress=json_out, resume=resume)
+        except ResumeMismatch as exc:
+            parser.error(f"--resume: {exc}")
         finally:
             os.chdir(here)
     print_report(report)
-    if args.json:
-        args.json.write_text(json.dumps(report, indent=1))
+    if json_out:
+        write_atomically(json_out, report)
     return 1 if report["violations"] else 0
 
 
