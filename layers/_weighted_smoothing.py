@@ -25,6 +25,8 @@ the DCT instead.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from loomgraph.model.extras import OptionalModule
@@ -77,6 +79,26 @@ def solve(b: np.ndarray, wx: np.ndarray, wy: np.ndarray, lam: float, *,
     if solver == "cg":
         return _solve_cg(b, wx, wy, lam, mu, gx, gy, tol, overwrite_weights)
     return _solve_direct(b, wx, wy, lam, mu, gx, gy)
+
+
+def solve_scratch_bytes(pixels: int, solver: str = "cg") -> int:
+    """The most bytes :func:`solve` holds at once for an image of ``pixels`` pixels, beyond
+    ``b`` and weights it may overwrite: what the enhancers declare to the memory budget.
+
+    * ``cg``: 14 float64 arrays of the image's size (112 bytes a pixel): μ broadcast to the
+      grid, the product buffer, ``x₀``; CG's ``r``, ``p`` and one update temporary (scipy
+      may copy the right-hand side: one more); the multigrid's ``1/diag``, its two work
+      arrays and the residual at the fine level, and its coarse levels (μ, w_x, w_y and the
+      same four arrays at a third of the fine level's size in all).  LIME at 1500 × 2000
+      peaks at 131 bytes a pixel, these and its own 24 (tracemalloc).
+    * ``direct``: SuperLU's factors, whose fill-in grows as ``n log n`` on a grid: 80 ·
+      log₂ n bytes a pixel, against 72 · log₂ n measured (peak RSS) for LIME at 320 × 240
+      to 1280 × 960.
+    """
+    n = max(int(pixels), 1)
+    if solver == "direct":
+        return int(80 * n * math.log2(max(n, 2)))
+    return 112 * n
 
 
 def _scaled(weights: np.ndarray, lam: float, in_place: bool) -> np.ndarray:

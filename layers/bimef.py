@@ -10,7 +10,7 @@ import numpy as np
 from loomgraph import Layer, LayerParams, Port, param
 from loomgraph.model.extras import require
 
-from ._weighted_smoothing import SOLVERS, TOLERANCE, gradients, solve
+from ._weighted_smoothing import SOLVERS, TOLERANCE, gradients, solve, solve_scratch_bytes
 
 
 def brightness_transfer(p: np.ndarray, k: float, a: float, b: float) -> np.ndarray:
@@ -130,5 +130,19 @@ class Bimef(Layer):
         return (float(params.mu), float(params.a), float(params.b), float(params.lam),
                 int(params.window), float(params.sharpness), float(params.dark),
                 float(params.k_max), params.solver, float(params.tol))
+
+    @classmethod
+    def scratch_bytes(cls, params, context):
+        # the larger of two moments, in bytes a pixel of the full image:
+        # * the fusion: the float64 colour image and the exposure (24 + 24), the illumination
+        #   max, its smoothed map, W and 1 − W (4 × 8), and 16 for OpenCV's resizing buffers
+        #   and the allocator (1500 × 2000 peaks at 89 bytes a pixel of RSS);
+        # * the smoothing at half resolution (a quarter of the pixels): the colour image and
+        #   the illumination max (24 + 8), the gradients, box sums and weights (6 × 8 / 4)
+        #   and the solver's arrays for the quarter-size image
+        n = context.n_cell
+        quarter = max(1, context.height // 2) * max(1, context.width // 2)
+        smoothing = 32 * n + 48 * quarter + solve_scratch_bytes(quarter, params.solver)
+        return max(96 * n, smoothing)
 
     kernel = bimef_kernel

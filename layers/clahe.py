@@ -61,4 +61,11 @@ class Clahe(Layer):
     def constants(params, context):
         return (float(params.clip_limit), int(params.tiles))
 
+    @classmethod
+    def scratch_bytes(cls, params, context):
+        # the most at once: the rounded and the clipped float32 colour copies (12 + 12 bytes
+        # a pixel) before the uint8 image is made; later the uint8 image and LAB (3 + 3) and
+        # the float32 result (12); OpenCV's CLAHE keeps only its tiles' tables
+        return 24 * context.n_cell
+
     kernel = clahe_kernel

@@ -9,7 +9,7 @@ import numpy as np
 
 from loomgraph import Layer, LayerParams, Port, param
 
-from ._weighted_smoothing import SOLVERS, TOLERANCE, gradients, solve
+from ._weighted_smoothing import SOLVERS, TOLERANCE, gradients, solve, solve_scratch_bytes
 
 
 def structure_weights(t_hat: np.ndarray, strategy: str, sigma: float,
@@ -91,5 +91,12 @@ class Lime(Layer):
     def constants(params, context):
         return (float(params.lam), float(params.sigma), float(params.gamma), params.strategy,
                 float(params.eps), params.solver, float(params.tol))
+
+    @classmethod
+    def scratch_bytes(cls, params, context):
+        # during the solve, the most at once: T̂ and the two weights (3 × 8 bytes a pixel,
+        # the weights overwritten by the solver) and the solver's own arrays
+        n = context.n_cell
+        return 24 * n + solve_scratch_bytes(n, params.solver)
 
     kernel = lime_kernel

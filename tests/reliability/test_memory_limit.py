@@ -229,3 +229,49 @@ def test_layer_state_counts_against_the_limit(monkeypatch):
                                                      - state // 2))
     with pytest.raises(ResourceError, match="layer state and scratch"):
         check_memory(graph, (2000, 2000), 30.0)
+
+
+@pytest.fixture(scope="module")
+def dark_photo_npy(tmp_path_factory):
+    """One dark 1500x2000 colour frame with texture (the enhancers' solvers have work)."""
+    import cv2
+
+    rng = np.random.default_rng(1)
+    photo = cv2.GaussianBlur((rng.random((1500, 2000, 3)) * 120).astype(np.uint8), (0, 0), 3)
+    path = tmp_path_factory.mktemp("photo") / "photo.npy"
+    np.save(path, photo[None])
+    return path
+
+
+@pytest.mark.parametrize("graph_name", ["enhance_clahe", "enhance_bimef", "enhance_lime"])
+def test_the_estimate_covers_what_an_enhancer_really_holds(graph_name, dark_photo_npy, tmp_path):
+    """The enhancers' kernels hold several float64 copies of the image and a sparse solver's
+    arrays beyond their ports; they declare it (scratch_bytes), and the estimate at 1500x2000
+    covers the run's measured growth over the same run at 24x32."""
+    pytest.importorskip("scipy")
+    graph = loomgraph.load(graph_name)
+    assert layer_bytes(graph, graph.context(fps=30.0, size=(1500, 2000))) > 0
+    estimate = memory_needed(graph, (1500, 2000), 1, input_shape=(1500, 2000, 3))
+    peaks = {}
+    for size in ("24x32", "1500x2000"):
+        code, err, peaks[size] = run_cli(["run", graph_name, str(dark_photo_npy), "--size", size,
+                                          "--quiet", "--no-plot", "--out",
+                                          str(tmp_path / size)])
+        assert code == 0, err
+    grown = (peaks["1500x2000"] - peaks["24x32"]) * 1024
+    assert grown <= estimate, (grown / 2**20, estimate / 2**20)
+
+
+@pytest.mark.parametrize("graph_name", ["enhance_bimef", "enhance_lime"])
+def test_a_direct_solve_too_large_for_the_limit_is_refused_before_it_starts(graph_name,
+                                                                            monkeypatch):
+    """SuperLU's fill-in grows faster than the pixel count: at 3000x4000 the direct solver
+    is refused, in one line naming the layers' scratch, under a limit the CG solver fits."""
+    graph = loomgraph.load(graph_name)
+    direct = graph.with_params({"enhance.solver": "direct"})
+    size = (3000, 4000)
+    assert memory_needed(direct, size, 1) > memory_needed(graph, size, 1)
+    monkeypatch.setenv("LOOMGRAPH_MEMORY_LIMIT", str(memory_needed(graph, size, 1)))
+    check_memory(graph, size, 30.0)
+    with pytest.raises(ResourceError, match="layer state and scratch"):
+        check_memory(direct, size, 30.0)
