@@ -1,7 +1,7 @@
 """Live input: VideoCapture sources, --realtime pacing, alarms as they happen, latency, Ctrl-C."""
 
 import json
-import signal
+import os
 import subprocess
 import sys
 import time
@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from loomgraph.io import live
+from loomgraph.io.faults import STOP_AT
 from loomgraph.cli import main
 from loomgraph.stimuli import generate
 
@@ -97,22 +98,22 @@ def test_ctrl_c_stops_cleanly_and_writes_the_results_so_far(tmp_path):
     frames = generate("looming", {"approach_frames": 100, "leading_frames": 50}, size=(48, 64))
     video = write_video(tmp_path / "long.mp4", frames)          # 150 frames: 5 s at 30 fps
     out = tmp_path / "out"
+    # Ctrl-C once 30 frames are done: the run stops itself at that step (loomgraph.io.faults)
+    # rather than at a moment a sleep guesses, which a loaded machine may not have reached
     proc = subprocess.Popen([sys.executable, "-m", "loomgraph", "run", "tpm", str(video),
                              "--realtime", "--size", "48x64", "--out", str(out)],
-                            cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, STOP_AT: "frames 30=INT"})
     try:
-        line = proc.stdout.readline()
-        assert "as it comes" in line, line + proc.stderr.read()
-        time.sleep(1.0)
-        proc.send_signal(signal.SIGINT)
-        stdout, stderr = proc.communicate(timeout=60)
+        stdout, stderr = proc.communicate(timeout=300)
     finally:
         if proc.poll() is None:
             proc.kill()
+    assert "as it comes" in stdout, stdout + stderr
     assert proc.returncode == 130, stderr
-    assert "interrupted: stopped after" in stderr and "Traceback" not in stderr
+    assert "interrupted: stopped after 30 frames" in stderr and "Traceback" not in stderr
     result = json.loads((out / "result.json").read_text())
-    assert 0 < result["frames"] < 150
+    assert result["frames"] == 30
     assert len(result["outputs"]["nmp"]) == result["frames"]
     assert len((out / "latency.csv").read_text().splitlines()) == result["frames"] + 1
 

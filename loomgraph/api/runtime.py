@@ -20,6 +20,7 @@ import numpy as np
 from loomgraph.compile import compiler
 from loomgraph.engine import interpreter
 from loomgraph.io import media
+from loomgraph.io.faults import reached
 from loomgraph.engine.budget import RunBudget, out_of_memory
 from loomgraph.engine.executor import Executor, RunOptions
 from loomgraph.model.errors import InputError, ParameterError
@@ -317,6 +318,7 @@ def _run(graph: Graph, plan: Plan, executor: Executor, stream, records, probes,
                     for name, values in out.items():
                         pieces[name].append(values)
                 t0 += n
+                reached(f"frames {t0}")           # a test's stop point (loomgraph.io.faults)
                 if bar is not None:
                     bar.update(len(block))
                 if on_chunk is not None:

@@ -1,11 +1,13 @@
 """Stop points: named steps where a test stops the process, to see what a stop there leaves.
 
 The run folder and the result writer call :func:`reached` at each step of writing and
-committing a run.  Nothing happens unless the environment variable ``LOOMGRAPH_STOP_AT``
+committing a run, and a run calls it as ``frames N`` each time N frames are done (after
+each chunk: one frame when the input is read as it comes).  Nothing happens unless the environment variable ``LOOMGRAPH_STOP_AT``
 is set, as a comma-separated list of ``STEP=SIGNAL`` (``SIGNAL`` is ``KILL``, ``INT`` or
 ``TERM``; ``KILL`` when left out): on reaching ``STEP`` the process sends itself that
-signal, so ``kill -9`` or Ctrl-C lands at an exact step instead of at a moment a test
-guesses.  Several steps may be listed (a second Ctrl-C at a later step).
+signal (``raise``: delivered to the calling thread before the call returns, and a Python
+handler runs at once), so ``kill -9`` or Ctrl-C lands at an exact step instead of at a
+moment a test guesses.  Several steps may be listed (a second Ctrl-C at a later step).
 ``LOOMGRAPH_STEPS_LOG=FILE``
 appends the name of every step reached to ``FILE``, one a line, so a test can list the
 steps and stop at each one.
@@ -33,4 +35,4 @@ def reached(step: str) -> None:
     for item in spec.split(","):
         name, _, sig = item.partition("=")
         if name.strip() == step:
-            os.kill(os.getpid(), _SIGNALS.get(sig.strip().upper() or "KILL", signal.SIGKILL))
+            signal.raise_signal(_SIGNALS.get(sig.strip().upper() or "KILL", signal.SIGKILL))

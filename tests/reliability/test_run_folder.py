@@ -161,19 +161,16 @@ def test_a_kill_at_any_step_of_writing_leaves_one_whole_run(finished_run, probed
 
 def test_ctrl_c_during_the_frames_writes_a_partial_run_marked_incomplete(tmp_path):
     out = tmp_path / "out"
-    # --realtime releases 50 frames a second, so Ctrl-C lands among the 1,000 frames
+    # read as it comes (one frame a chunk), Ctrl-C once 25 of the 1,000 frames are done:
+    # stopped at that step by the run itself, not by a signal timed against it
     proc = start_run(out, "stimulus:looming:leading_frames=1000", "--size", "24x32",
-                     "--realtime", "--fps", "50", "--no-plot")
-    line = proc.stdout.readline()               # printed once the loop is about to start
-    assert "as it comes" in line, (line, proc.stderr.read() if proc.poll() else "")
-    time.sleep(0.5)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
+                     "--realtime", "--fps", "50", "--no-plot", env={STOP_AT: "frames 25=INT"})
+    _, err = proc.communicate(timeout=300)
     assert proc.returncode == 130, err
-    assert "interrupted: stopped after" in err
+    assert "interrupted: stopped after 25 frames" in err
     result = assert_one_run(out)
     assert result["complete"] is False
-    assert result["frames_expected"] >= 1000 and 0 < result["frames"] < result["frames_expected"]
+    assert result["frames_expected"] >= 1000 and result["frames"] == 25
 
 
 def test_a_complete_run_says_so(finished_run):
