@@ -17,6 +17,7 @@ nightly size); at CI size they are derandomized.
 
 from __future__ import annotations
 
+import json
 import os
 
 import pytest
@@ -72,3 +73,69 @@ def test_a_violation_is_told_from_a_clean_answer():
     assert violation("run", ["run"], "hang", "") == "hang"
     code, err = call(["validate", "/nonexistent/g.yaml"])
     assert code == 2 and err.startswith("loomgraph: error:")
+
+
+def _counting_calls(monkeypatch, stop_after=None):
+    """Replace the CLI call of the benchmark by a cheap stand-in whose exit status is read
+    off the argument vector; Ctrl-C at call ``stop_after`` (a benchmark run stopped)."""
+    from loomgraph.benchmarks import fuzz
+
+    calls = []
+
+    def fake_call(argv, time_bound=None):
+        if stop_after is not None and len(calls) == stop_after:
+            raise KeyboardInterrupt
+        calls.append(argv)
+        return (0, "") if len(argv) % 2 else (2, "loomgraph: error: x\n")
+
+    monkeypatch.setattr(fuzz, "call", fake_call)
+    return calls
+
+
+def test_a_stopped_benchmark_run_leaves_its_partial_report_and_resumes(tmp_path, monkeypatch):
+    """The benchmark's JSON report is rewritten (atomically) after every example, marked
+    incomplete; resumed with the same seed, the run ends with the uninterrupted run's counts,
+    calling only the examples not yet run."""
+    from loomgraph.benchmarks import fuzz
+
+    whole = tmp_path / "whole"
+    whole.mkdir()
+    all_calls = _counting_calls(monkeypatch)
+    expected = fuzz.fuzz(12, 5, 10, whole, progress=tmp_path / "whole.json")
+    assert expected["complete"] and expected["examples"] == 12 == len(all_calls)
+
+    report = tmp_path / "report.json"
+    first = tmp_path / "first"
+    first.mkdir()
+    _counting_calls(monkeypatch, stop_after=5)
+    with pytest.raises(KeyboardInterrupt):
+        fuzz.fuzz(12, 5, 10, first, progress=report)
+    partial = json.loads(report.read_text())
+    assert partial["complete"] is False and partial["examples"] == 5
+    assert [p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp")] == []
+
+    second = tmp_path / "second"          # another working folder, as in a new process
+    second.mkdir()
+    resumed_calls = _counting_calls(monkeypatch)
+    resumed = fuzz.fuzz(12, 5, 10, second, progress=report, resume=partial)
+    assert len(resumed_calls) == 7
+    assert [a.replace(str(second), "$ROOT") for a in resumed_calls[0]] == \
+        [a.replace(str(whole), "$ROOT") for a in all_calls[5]]
+    assert resumed["complete"] and resumed["exit_codes"] == expected["exit_codes"]
+    assert resumed["examples"] == 12 and json.loads(report.read_text())["examples"] == 12
+
+
+def test_a_benchmark_report_of_another_run_is_not_resumed(tmp_path, monkeypatch, capsys):
+    from loomgraph.benchmarks import fuzz
+
+    report = tmp_path / "report.json"
+    _counting_calls(monkeypatch, stop_after=3)
+    work = tmp_path / "work"
+    work.mkdir()
+    with pytest.raises(KeyboardInterrupt):
+        fuzz.fuzz(12, 5, 10, work, progress=report)
+    _counting_calls(monkeypatch)
+    with pytest.raises(SystemExit) as stopped:
+        fuzz.main(["--examples", "12", "--seed", "6", "--json", str(report), "--resume"])
+    assert stopped.value.code == 2 and "--resume" in capsys.readouterr().err
+    assert json.loads(report.read_text())["examples"] == 3      # left as it was
