@@ -374,7 +374,14 @@ def main(argv: list[str] | None = None) -> int:
             resume = json.loads(args.json.read_text())
         except (OSError, ValueError) as exc:
             parser.error(f"--resume: cannot read the report {args.json}: {exc}")
-        if resume.get("complete"):
+        if not isinstance(resume, dict) or not {"examples", "exit_codes", "violations",
+                                                  "seconds"} <= set(resume):
+            parser.error(f"--resume: {args.json} is not a report of this benchmark")
+        if (resume.get("seed"), resume.get("examples_requested")) != (args.seed, args.examples):
+            parser.error(f"--resume: the report was made with --seed {resume.get('seed')} "
+                         f"--examples {resume.get('examples_requested')}; resume with the "
+                         f"same ones")
+        if resume.get("complete"):             # nothing left to run
             print_report(resume)
             return 1 if resume["violations"] else 0
     json_out = args.json.resolve() if args.json else None
