@@ -1,9 +1,18 @@
 """Shared fixtures: paths to the repository's graphs and the real crash clips."""
 
 import os
+import signal
 from pathlib import Path
 
 import pytest
+
+# A test suite started in the background by a non-interactive shell (`pytest ... &`, nohup, some
+# CI wrappers) inherits SIGINT ignored, and so would every `loomgraph` it starts: the tests that
+# Ctrl-C a run would see it finish instead.  Catching SIGINT here (as a foreground run does)
+# gives the children the default disposition back: a caught signal is reset at exec, an ignored
+# one is not.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 REPO = Path(__file__).resolve().parents[1]
 GRAPHS = REPO / "graphs"
