@@ -89,9 +89,15 @@ def trace_at(page, record: str, t: int, graph: int = 0):
         [record, t, graph])
 
 
-def wait_frame(page, t: int) -> None:
-    page.wait_for_function(f"() => Number(document.getElementById('frame').dataset.t) >= {t}",
-                           timeout=WAIT)
+def wait_frames(page, n: int) -> None:
+    """Wait until the run has processed ``n`` more frames.  Counted across passes: the
+    stimulus loops (t back to 0 each pass), and on a loaded machine the page may first see
+    the run near the end of a pass, past which ``t + n`` never comes."""
+    start = page.evaluate("() => [window.loomgraph.state.pass || 0, window.loomgraph.state.t]")
+    page.wait_for_function(
+        "([p0, t0, n]) => { const s = window.loomgraph.state;"
+        " return ((s.pass || 0) - p0) * s.n_frames + s.t - t0 >= n; }",
+        arg=[*start, n], timeout=WAIT)
 
 
 def pause_at(page, t: int) -> None:
@@ -116,8 +122,7 @@ def test_the_page_draws_the_graph_and_its_outputs_live(serve, page):
     assert page.locator("text.delay-label").first.text_content() == "z⁻¹"
     assert "photoreceptor" in page.locator("g.node[data-node='photoreceptor']").text_content()
     # the outputs are traced as they come, the input frame beside them
-    first = int(page.get_attribute("#frame", "data-t"))
-    wait_frame(page, first + 5)
+    wait_frames(page, 5)
     page.wait_for_function("() => Number(document.querySelector("
                            "\"canvas[data-output='nmp']\").dataset.points) > 3", timeout=WAIT)
     page.wait_for_function("() => Number(document.getElementById('input-canvas')"
