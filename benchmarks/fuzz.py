@@ -22,8 +22,8 @@ with ``"complete": false`` until the last one, so a run that is stopped leaves t
 the examples it ran.  ``--resume`` continues such a partial report: with the same seed the
 same argument vectors are drawn again, the ones already run are drawn but not called (the
 last one is checked against the report), and the counts go on from the report's.  The exit
-status is 1 when there was a violation.  ``tests/reliability/test_fuzz_cli.py`` runs the same cases at
-CI size (150 derandomized examples) and fails on the first violation.
+status is 1 when there was a violation.  ``tests/reliability/test_fuzz_cli.py`` runs the
+same cases at CI size (150 derandomized examples) and fails on the first violation.
 """
 
 from __future__ import annotations
@@ -357,7 +357,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="draw at random from this seed (default: derandomized)")
     parser.add_argument("--time-bound", type=float, default=TIME_BOUND_S,
                         help="seconds one call may take before it counts as a hang")
-    parser.add_argument("--json", type=Path,
+    parser.add_argument("--json", type=Path, metavar="FILE",
                         help="also write the report here as JSON (rewritten after every "
                              "example, so a stopped run leaves a partial report)")
     parser.add_argument("--resume", action="store_true",
