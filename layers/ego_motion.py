@@ -310,8 +310,11 @@ class EgoMotion(Layer):
     whose mean |ΔL| is below ``repeat_ratio`` × the running typical
     change is a repeat (frame-rate conversion leaves one every few frames in many dashcam
     clips; 8 % of the crash clips' frames).  It holds the last estimate with ``repeat``
-    true, and the next new frame's flow is divided by the frames it spans.  A
-    library-calling kernel: graphs using it run on the step-by-step executor.
+    true, and the next new frame's flow is divided by the frames it spans.  On a ``cut``
+    (from ``scene_cut``) no motion is measured across the cut either: the last estimate holds
+    with ``repeat`` true, the next flow is measured from the cut's frame, and the typical
+    change is measured afresh in the new shot.  A library-calling kernel: graphs using it run
+    on the step-by-step executor.
     """
 
     name = "ego_motion"

@@ -91,8 +91,10 @@ class SceneCut(Layer):
     is ``D(t) > min_change`` and ``D(t) > ratio · D̄``, with ``D̄`` the running mean of the
     change (``D̄ ← D̄ + λ (D − D̄)``, ``λ = 1 − exp(−Δt / time_constant)``) over the frames
     that were not cuts.  Motion changes block means gradually; a cut replaces them all at
-    once.  A jump sooner than ``min_shot`` s after the last cut is not a cut (a flash or a
-    crash makes a run of jumps).  Feed ``cut`` to the stateful layers that must start afresh (``object_tracks``).
+    once.  The first change measured starts ``D̄``; it is never a cut.  A jump sooner than
+    ``min_shot`` s after the last cut is not a cut (a flash or a crash makes a run of jumps).
+    Feed ``cut`` to the stateful layers that must not carry a shot's state into the next
+    (``object_tracks``, ``ego_motion``).
     A library-calling kernel (OpenCV's area resize).
     """
 
