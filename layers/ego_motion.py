@@ -178,15 +178,39 @@ def _aligned_empty(shape: tuple[int, ...]) -> np.ndarray:
     return raw[start:start + size].view(np.float32).reshape(shape)
 
 
-def _texture_weight(frame: np.ndarray, gain: float) -> np.ndarray:
-    """Confidence of the flow at each pixel: gradient magnitude / gain, capped at 1.  The
-    magnitude is written into a 64-byte-aligned array: OpenCV's ``magnitude`` rounds the
-    pixels before its output's first 32-byte boundary otherwise than the rest, so into an
-    array of its own making the last bit of a pixel depended on where the heap put it."""
+def _texture_weight(frame: np.ndarray, gain: float, noise_floor: float = 0.0) -> np.ndarray:
+    """Confidence of the flow at each pixel: gradient magnitude / gain, capped at 1.  With a
+    ``noise_floor`` k > 0 the magnitude first loses k times the Sobel response that the
+    frame's own noise gives (k · √12 · σ_n, σ_n from :func:`noise_level`), so that sensor
+    noise on a plain surface carries no flow.  The magnitude is written into a
+    64-byte-aligned array: OpenCV's ``magnitude`` rounds the pixels before its output's
+    first 32-byte boundary otherwise than the rest, so into an array of its own making the
+    last bit of a pixel depended on where the heap put it."""
     gx = cv2.Sobel(frame, cv2.CV_32F, 1, 0, ksize=3)
     gy = cv2.Sobel(frame, cv2.CV_32F, 0, 1, ksize=3)
     magnitude = cv2.magnitude(gx, gy, _aligned_empty(gx.shape))
+    if noise_floor > 0.0:
+        magnitude -= np.float32(noise_floor * _SOBEL_NOISE_GAIN * noise_level(frame))
+        np.maximum(magnitude, np.float32(0.0), out=magnitude)
     return np.minimum(magnitude * np.float32(1.0 / gain), np.float32(1.0))
+
+
+# the standard deviation of one Sobel component (weights 1 2 1 / −1 −2 −1) on white noise
+# of unit standard deviation: √(2 · (1 + 4 + 1))
+_SOBEL_NOISE_GAIN = math.sqrt(12.0)
+# the mask whose response is blind to planes and edges' first order: its response to white
+# noise of σ has standard deviation 6 σ (Immerkær 1996, "Fast noise variance estimation")
+_NOISE_MASK = np.array([[1, -2, 1], [-2, 4, -2], [1, -2, 1]], np.float32)
+
+
+def noise_level(frame: np.ndarray) -> float:
+    """The frame's noise σ in grey levels: the median absolute response of Immerkær's mask,
+    divided by 6 and by 0.6745 (a normal variable's median absolute value in σ).  The
+    median, not Immerkær's mean, so that edges and texture over less than half of the frame
+    do not count as noise; written here because OpenCV estimates no noise level."""
+    response = cv2.filter2D(frame, cv2.CV_32F, _NOISE_MASK, borderType=cv2.BORDER_REFLECT)
+    inner = np.abs(response[1:-1, 1:-1]) if min(frame.shape) > 2 else np.abs(response)
+    return float(np.median(inner)) / (6.0 * 0.6745)
 
 
 # The numbers the layer keeps from frame to frame (float64, as the fit computes them).
@@ -215,7 +239,7 @@ def _hold(current, u, v, weight, warped, scale, rotation, shift_x, shift_y, repe
 def ego_motion_kernel(luminance, cut, u, v, weight, warped, scale, rotation, shift_x, shift_y,
                       repeat, last, last_u, last_v, last_w, memory,
                       preset, gain, iterations, inlier_px, repeat_ratio, compensate, fit_scale,
-                      scale_rate, support_spread):
+                      scale_rate, support_spread, noise_floor):
     current = np.clip(luminance, 0.0, 255.0).astype(np.float32)
     if cut[0] and memory.started != 0.0:
         # a new shot (or a flash that changes the whole frame): no motion is measured across
@@ -235,7 +259,7 @@ def ego_motion_kernel(luminance, cut, u, v, weight, warped, scale, rotation, shi
         memory.started, memory.typical_change, memory.span = 1.0, -1.0, 1.0
         for out in (u, v, last_u, last_v):
             out[...] = 0.0
-        weight[...] = _texture_weight(current, gain)
+        weight[...] = _texture_weight(current, gain, noise_floor)
         last_w[...] = weight
         warped[...] = current
         scale[0] = rotation[0] = shift_x[0] = shift_y[0] = 0.0
@@ -260,7 +284,7 @@ def ego_motion_kernel(luminance, cut, u, v, weight, warped, scale, rotation, shi
         flow = _flow(preset, last.astype(np.uint8), current.astype(np.uint8))
     fu = np.ascontiguousarray(flow[..., 0]) / np.float32(gap)   # per frame interval
     fv = np.ascontiguousarray(flow[..., 1]) / np.float32(gap)
-    weight[...] = _texture_weight(current, gain)
+    weight[...] = _texture_weight(current, gain, noise_floor)
     fit = np.zeros(5)
     fit_similarity(fu, fv, weight, iterations, inlier_px, _FIT_STEP, fit_scale, fit)
     p = fit[:4].copy()
@@ -360,6 +384,11 @@ class EgoMotion(Layer):
                                           "none below half of it (0: always trusted). The "
                                           "crash clips' fits spread 0.13-1 (median 0.35-0.99), "
                                           "a loom on a plain background's 0.01-0.19 [choice]")
+        noise_floor: float = param(0.0, ge=0, le=20, choice=True,
+                                   doc="texture below this many times the Sobel response of "
+                                       "the frame's own noise (σ from its median Laplacian) "
+                                       "gives the flow no weight (0: off, the plain gradient "
+                                       "magnitude) [choice]")
 
     @classmethod
     def state_shapes(cls, params, context):
@@ -386,4 +415,5 @@ class EgoMotion(Layer):
                 float(params.inlier_px), float(params.repeat_ratio), bool(params.compensate),
                 bool(params.fit_scale),
                 1.0 - math.exp(-1.0 / (params.scale_tau * context.fps))
-                if params.scale_tau > 0 else 1.0, float(params.support_spread))
+                if params.scale_tau > 0 else 1.0, float(params.support_spread),
+                float(params.noise_floor))

@@ -219,3 +219,27 @@ def test_no_motion_is_measured_across_a_scene_cut():
     assert repeat[0] and np.array_equal(u, first["u"]) and sx[0] == first["shift_x"]
     after = outputs(step, other_moved)     # measured from the cut's frame: −2 px, not a jump
     assert not after["repeat"] and after["shift_x"] == pytest.approx(-2.0, abs=0.3)
+
+
+def test_the_noise_level_is_the_frames_own_noise_sigma():
+    from loomgraph.layers.ego_motion import noise_level
+    rng = np.random.default_rng(4)
+    for sigma in (1.0, 3.0):
+        wall = (128 + rng.normal(0, sigma, (96, 128))).astype(np.float32)
+        assert noise_level(wall) == pytest.approx(sigma, rel=0.1)
+    import cv2
+    disk = np.zeros((96, 128), np.float32)
+    cv2.circle(disk, (64, 48), 30, 255, -1)
+    assert noise_level(disk) == 0.0          # an edge is not noise
+
+
+def test_a_noise_floor_gives_sensor_noise_on_a_plain_wall_no_weight_and_keeps_edges():
+    rng = np.random.default_rng(5)
+    wall = (128 + rng.normal(0, 2.0, (96, 128))).astype(np.float32)
+    wall[:, 64:] += 60.0                     # one edge down the middle
+    for floor, noisy_weight in ((0.0, lambda w: w > 0.05), (3.0, lambda w: w < 0.005)):
+        step = Stepper(EgoMotion, size=(96, 128), texture_gain=80, noise_floor=floor)
+        out = outputs(step, wall)
+        away = out["weight"][:, 8:56]        # plain wall, noise only
+        assert noisy_weight(float(away.mean())), (floor, away.mean())
+        assert out["weight"][:, 63:65].mean() > 0.5     # the edge is trusted either way
