@@ -62,3 +62,22 @@ def test_a_first_frame_that_is_a_repeat_does_not_start_the_baseline():
     assert y[0, 0] == 0.0 and step.state["started"][0] == 0.0
     (y,) = step(np.full((1, 1), 4.0, np.float32), no)
     assert y[0, 0] == 0.0 and step.state["baseline"][0, 0] == 4.0
+
+
+def test_while_warming_up_nothing_is_new_and_the_baseline_is_the_mean_so_far():
+    step = Stepper(Adaptation, size=(1, 2), time_constant=10.0, warm_up=0.1)   # 3 frames at 30 fps
+    no, yes = np.array([False]), np.array([True])
+    outs = [step(np.array([[v, -v]], np.float32), no)[0] for v in (2.0, 4.0, 6.0)]
+    assert all(np.array_equal(y, np.zeros((1, 2), np.float32)) for y in outs)
+    assert step(np.array([[100.0, 0.0]], np.float32), yes)[0].max() == 0.0   # a repeat: still warming
+    assert np.allclose(step.state["baseline"], [[4.0, -4.0]])    # the mean of 2, 4 and 6
+    (y,) = step(np.array([[10.0, 0.0]], np.float32), no)          # warm: 10 − 4 stands out
+    assert np.allclose(y, [[6.0, 0.0]])
+
+
+def test_no_warm_up_reports_from_the_second_frame_on():
+    step = Stepper(Adaptation, size=(1, 1), time_constant=10.0)
+    no = np.array([False])
+    step(np.full((1, 1), 2.0, np.float32), no)
+    (y,) = step(np.full((1, 1), 5.0, np.float32), no)
+    assert y[0, 0] == 3.0
