@@ -7,9 +7,11 @@
 #   scene_cut   a jump of the whole frame (a new shot, or a flash): no flow across it
 #   ego_motion  dense DIS flow; a robust similarity fit (the camera's own image motion)
 #               is subtracted (only when it rests on texture spread over the frame, not
-#               on one object on a plain background); repeated frames are detected and held
+#               on one object on a plain background); repeated frames are detected and held;
+#               texture within 3 noise sigmas of the frame's own sensor noise carries no flow
 #   cue         expansion not explained by passing motion: d − |U| / (bearing · σ)
-#   adaptation  each pixel's steady cue (road and roadside parallax) adapts away
+#   adaptation  each pixel's steady cue (road and roadside parallax) adapts away; nothing is
+#               reported in the first 0.5 s, while it learns that steady cue
 #   membrane    Σ [cue − floor]+ on a leaky membrane, and the time to contact
 #   where       the centre of the pooled excitation: where the warning points
 #   nmp → spiking → alarm   thesis B3, B5, B6
@@ -34,7 +36,7 @@ nodes:
   ego_motion:
     layer: ego_motion
     params: {preset: ultrafast, texture_gain: 80, inlier_px: 1.0, iterations: 4, scale_tau: 3,
-             support_spread: 0.25}   # tuned: texture_gain
+             support_spread: 0.25, noise_floor: 3}   # tuned: texture_gain; noise_floor: docs/robustness.md
     inputs:
       luminance: luminance
       cut: scene_cut.cut
@@ -49,7 +51,7 @@ nodes:
 
   adaptation:
     layer: adaptation
-    params: {time_constant: 0.67}           # tuned
+    params: {time_constant: 0.67, warm_up: 0.5}   # tuned: time_constant; warm_up: docs/warning.md
     inputs:
       x: cue.cue
       repeat: ego_motion.repeat

@@ -89,35 +89,23 @@ XFAIL = {
                                   "spike); alarms at 30 and 60 fps",
     ("collision", "rate", "loom-half_rate"): "measured: no alarm (NMP peak 0.91, one "
                                                "spike)",
-    ("collision", "dim", "loom"): "measured: premature alarm at frame 6 of 96, while the disk "
-                                  "stands still on the noisy background",
-    ("collision", "noise", "loom"): "measured: premature alarm at frame 25 of 96, while the "
-                                    "disk stands still",
-    ("collision", "dim", "recede"): "measured: alarm at frame 72 of 96, 6 frames after the "
-                                    "disk starts to shrink",
-    ("collision", "noise", "recede"): "measured: alarm at frame 80 of 96, 14 frames after the "
-                                      "disk starts to shrink",
-    ("collision", "noise", "blank"): "measured: alarm at frame 15 of 40 on a grey wall with "
-                                     "sensor noise alone (Gaussian sigma 1 grey level suffices)",
     ("collision", "frame", "big_disk_recedes-crop"): "measured: alarm at frame 77 of 96 once "
                                                      "the disk is cropped to fill the frame",
-    ("collision", "reverse", "approach"): "measured: alarm 13 frames into the reversed drive, "
-                                          "as the car in front pulls away",
     ("collision", "fills", "big_disk_recedes-60"): "measured: alarm at frame 146 of 192 at "
                                                    "60 fps (quiet at 30 fps)",
-    ("collision", "fills", "truck_pulls_away-30"): "measured: alarm at frame 10 of 75",
-    ("collision", "fills", "truck_pulls_away-60"): "measured: alarm at frame 17 of 150",
+    ("collision", "fills", "truck_pulls_away-30"): "measured: alarm at frame 17 of 75 (at "
+        "frame 10 before the 0.5 s warm-up)",
+    ("collision", "fills", "truck_pulls_away-60"): "measured: alarm at frame 34 of 150 (at "
+        "frame 17 before the 0.5 s warm-up)",
     ("collision", "cut", "disk_to_road"): "measured: alarm 2 frames after the cut: the "
         "slow ego-motion expansion is kept across a cut (from the shot before, where the "
         "camera stood), so the road's forward expansion stays in the residual at first",
-    ("collision", "frames", "approach-drop_frames"): "measured: premature alarm at frame 11 "
-                                                     "(contact 90)",
-    ("collision", "frames", "road-drop_frames"): "measured: alarm at frame 11 of 75",
-    ("collision_dark_adapted", "dim", "loom"): "measured: premature alarm at frame 4 of 96",
-    ("collision_dark_adapted", "noise", "loom"): "measured: premature alarm at frame 28 of 96",
-    ("collision_dark_adapted", "dim", "recede"): "measured: alarm at frame 72 of 96",
-    ("collision_dark_adapted", "noise", "recede"): "measured: alarm at frame 70 of 96",
-    ("collision_dark_adapted", "noise", "blank"): "measured: alarm at frame 15 of 40",
+    ("collision", "frames", "road-drop_frames"): "measured: alarm at frame 37 of 68 (frame 41 "
+        "of the drive); the approach with dropped frames alarms at the same frame, 1.6 s "
+        "before its contact, which the timely rule counts as a detection",
+    ("collision_dark_adapted", "noise", "loom"): "measured: no alarm on the noisy loom behind "
+        "the dark adaptation (NMP peak 0.79 on the last frame, one spike); collision.yaml "
+        "alone alarms on it",
 }
 
 
