@@ -326,7 +326,9 @@ class EgoMotion(Layer):
     (``inlier_px``), so that the bulk of the scene — not a large moving object — sets it.
     Outputs: the residual flow ``u, v`` (px/frame; the flow itself with
     ``compensate: false``), its confidence ``weight`` (gradient magnitude / ``texture_gain``,
-    at most 1), ``warped`` (the last frame moved by the fitted field, for an
+    at most 1; with ``noise_floor`` k the magnitude first loses k · √12 · σ_n, the Sobel
+    response of the frame's own noise σ_n, so that sensor noise on a plain surface carries
+    no flow), ``warped`` (the last frame moved by the fitted field, for an
     ego-motion-compensated photoreceptor difference), the fitted parameters and ``repeat``.
 
     The first frame has no motion to measure and is flagged as a repeat, so that what

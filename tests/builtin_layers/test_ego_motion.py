@@ -243,3 +243,4 @@ def test_a_noise_floor_gives_sensor_noise_on_a_plain_wall_no_weight_and_keeps_ed
         away = out["weight"][:, 8:56]        # plain wall, noise only
         assert noisy_weight(float(away.mean())), (floor, away.mean())
         assert out["weight"][:, 63:65].mean() > 0.5     # the edge is trusted either way
+        assert out["weight"].min() >= 0.0
