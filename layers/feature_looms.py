@@ -9,11 +9,13 @@ import math
 import cv2
 import numpy as np
 
-from loomgraph import Layer, LayerParams, Port, param
+from loomgraph import Layer, LayerParams, Port, param, state_record
 from ._collision_course import approach_risk
 
 # the columns of the point table (one row per tracked corner)
 _ALIVE, _AGE, _STREAK, _SPEED = range(4)
+# the numbers kept from frame to frame
+MEMORY = state_record(started=np.float64)   # 1 once a frame of this scene was seen, else 0
 
 
 def _track(last, current, hist, info):
@@ -91,10 +93,10 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
     h, w = luminance.shape
     current = np.clip(luminance, 0, 255).astype(np.uint8)
     risk[0], ttc[0], miss[0], bearing_x[0], bearing_y[0] = 0.0, math.inf, math.inf, -1.0, -1.0
-    if cut[0] or memory[0] == 0.0:
+    if cut[0] or memory.started == 0.0:
         info[...] = 0.0                  # a new scene: every point starts afresh
         last[...] = current
-        memory[0] = 1.0
+        memory.started = 1.0
         _replenish(current, hist, info, spacing)
         return
     if not np.any(current != last):      # a repeated frame: nothing moved, hold
@@ -220,7 +222,7 @@ class FeatureLooms(Layer):
         n = int(params.max_points)
         return {"hist": np.zeros((n, frames + 1, 2)), "info": np.zeros((n, 4)),
                 "last": np.zeros((context.height, context.width), np.uint8),
-                "memory": np.zeros(1)}
+                "memory": np.zeros(*MEMORY)}
 
     @staticmethod
     def constants(params, context):

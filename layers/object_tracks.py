@@ -8,13 +8,17 @@ import math
 import cv2
 import numpy as np
 
-from loomgraph import Layer, LayerParams, Port, param
+from loomgraph import Layer, LayerParams, Port, param, state_record
 from ._collision_course import approach_risk
 
 # the columns of the track table (one row per track)
 (_LIVE, _AGE, _MISSED, _X0, _Y0, _X1, _Y1, _CX, _CY, _LOGS, _RATE, _DIV, _VX, _VY,
  _EDGE, _N) = range(16)
 _MIN_WEIGHT = 0.05      # smoothed flow confidence below which a pixel has no usable flow
+# the numbers kept from frame to frame
+MEMORY = state_record(
+    span=np.float64,    # frame intervals since the last new frame (1 at the start)
+    seen=np.float64)    # 1 once a new frame was measured, else 0
 
 
 def _change_mask(current, warped, change):
@@ -156,20 +160,20 @@ def object_tracks_kernel(u, v, weight, expansion, scale, luminance, warped, repe
     current = np.clip(luminance, 0, 255).astype(np.uint8)
     if cut[0]:
         tracks[...] = 0.0            # a new scene: nothing seen before it is the same object
-        memory[0] = 1.0
+        memory.span = 1.0
         last[...] = current
-        memory[1] = 1.0
+        memory.seen = 1.0
     if repeat[0] or cut[0]:
-        memory[0] += 0.0 if cut[0] else 1.0
+        memory.span += 0.0 if cut[0] else 1.0
         _write_best(tracks, risk, ttc, miss, bearing_x, bearing_y, w, h,
                     horizon, max_miss, min_age, size_weight, cut[0])
         return
-    gap = max(memory[0], 1.0)
-    memory[0] = 1.0
+    gap = max(memory.span, 1.0)
+    memory.span = 1.0
     previous = last.copy()
     last[...] = current
-    seen = memory[1] > 0.0
-    memory[1] = 1.0
+    seen = memory.seen > 0.0
+    memory.seen = 1.0
     dt = gap / fps
     k = 1.0 - math.exp(-dt / smooth)          # the per-track filters' step, time constant
     regions, labels = _regions(u, v, weight, expansion, fps, sigma, min_speed, min_expansion,
@@ -359,7 +363,9 @@ class ObjectTracks(Layer):
 
     @classmethod
     def initial_state(cls, params, context):
-        return {"tracks": np.zeros((int(params.max_tracks), _N)), "memory": np.array([1.0, 0.0]),
+        memory = np.zeros(*MEMORY)
+        memory["span"] = 1.0
+        return {"tracks": np.zeros((int(params.max_tracks), _N)), "memory": memory,
                 "last": np.zeros((context.height, context.width), np.uint8)}
 
     @staticmethod

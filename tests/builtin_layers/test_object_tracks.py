@@ -68,3 +68,17 @@ def test_a_cut_ends_the_tracks():
     out = _run("loom", frames=24, cut_at=20)
     assert out[19, 0] > 0.3
     assert out[20, 0] == 0.0 and out[21, 0] == 0.0       # a new track must grow old again
+
+
+def test_repeated_frames_lengthen_the_span_the_next_new_frame_measures_over():
+    step = Stepper(ObjectTracks, size=SIZE, fps=FPS)
+    assert float(step.state["memory"]["span"]) == 1.0 and float(step.state["memory"]["seen"]) == 0.0
+    lum, _ = _frame(32.0, 24.0, 5.0)
+    zero = np.zeros(SIZE, np.float32)
+    args = (zero, zero, np.ones(SIZE, np.float32), zero, np.array([0.0]), lum, lum)
+    for repeat in (False, True, True):
+        step(*args, np.array([repeat]), np.array([False]))
+    assert float(step.state["memory"]["span"]) == 3.0       # two repeats since the new frame
+    assert float(step.state["memory"]["seen"]) == 1.0
+    step(*args, np.array([False]), np.array([False]))
+    assert float(step.state["memory"]["span"]) == 1.0
