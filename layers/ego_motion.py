@@ -209,8 +209,15 @@ def noise_level(frame: np.ndarray) -> float:
     median, not Immerkær's mean, so that edges and texture over less than half of the frame
     do not count as noise; written here because OpenCV estimates no noise level."""
     response = cv2.filter2D(frame, cv2.CV_32F, _NOISE_MASK, borderType=cv2.BORDER_REFLECT)
-    inner = np.abs(response[1:-1, 1:-1]) if min(frame.shape) > 2 else np.abs(response)
-    return float(np.median(inner)) / (6.0 * 0.6745)
+    inner = np.abs(response[1:-1, 1:-1] if min(frame.shape) > 2 else response).ravel()
+    # np.median's own value (the mean of the two middle values for an even count), by one
+    # partition: np.median's overhead was most of this function's time at 96 x 128
+    k = inner.size // 2
+    if inner.size % 2:
+        middle = np.partition(inner, k)[k]
+    else:
+        middle = np.mean(np.partition(inner, (k - 1, k))[k - 1:k + 1])
+    return float(middle) / (6.0 * 0.6745)
 
 
 # The numbers the layer keeps from frame to frame (float64, as the fit computes them).

@@ -121,3 +121,27 @@ def test_the_readme_example_of_a_state_record_works():
     check_layer(layer)
     result = _graph(layer).run(_frames() + 1.0, probes=["t.ratio"], mode="interpreted")
     assert np.isfinite(result.probes["t.ratio"]).all()
+
+
+def test_a_plain_python_kernel_gets_the_fast_view_and_a_numba_kernel_its_record():
+    from loomgraph.model.state import RecordView, python_record, record_view
+    seen = []
+
+    def spy(x, mean, frames, bright, memory):
+        seen.append(memory)
+        _tally_python(x, mean, frames, bright, memory)
+
+    class Spy(_Tally):
+        name = "tally_spy"
+        kernel = spy
+
+    _graph(Spy).run(_frames()[:3], mode="interpreted")
+    assert all(isinstance(m, RecordView) for m in seen)
+    assert type(seen[-1].frames) is np.int64 and seen[-1].frames == 3
+    assert type(seen[-1].seen_bright) is np.bool_
+    memory = np.zeros(*TALLY)
+    fast, slow = python_record(memory), record_view(memory)
+    fast.total = 2.5
+    slow.frames = 4
+    assert (fast.frames, slow.total) == (4, 2.5) and memory["total"] == 2.5
+    assert "frames=" in repr(fast)

@@ -39,6 +39,7 @@ def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True
         name: np.empty((n,) + buf.shape, dtype=buf.data.dtype)
         for name, (buf, _) in plan.records.items()}
     kernels = [c.kernel if jit else python_kernel(c, plan.context.height) for c in plan.calls]
+    plain = [not hasattr(k, "py_func") for k in kernels]     # not Numba dispatchers
 
     def view(arg):
         return buffer_view(arg, heads)
@@ -53,8 +54,8 @@ def run_chunk(plan: Plan, chunks: list[np.ndarray], t0: int, *, jit: bool = True
             buf.data[h] = chunk[i]
             if buf.mirrored:
                 buf.data[h + buf.depth] = buf.data[h]
-        for call, kernel in zip(plan.calls, kernels):
-            kernel(*[bind_arg(arg, view=view, t=t) for arg in call.args])
+        for call, kernel, python in zip(plan.calls, kernels, plain):
+            kernel(*[bind_arg(arg, view=view, t=t, python=python) for arg in call.args])
             for buf in call.outputs:
                 if buf.mirrored:
                     h = heads[buf.index]

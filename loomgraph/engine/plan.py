@@ -33,7 +33,7 @@ from loomgraph.model.layer import Context, kernel_args
 from loomgraph.model.rings import DEFAULT_MEMORY_LIMIT, ResourceError, check_memory, memory_limit, ring_nbytes  # noqa: F401
 from loomgraph.model.scheduler import buffer_depths
 from loomgraph.model.shapes import bind_port, bind_shape
-from loomgraph.model.state import is_record, record_view
+from loomgraph.model.state import is_record, python_record, record_view
 
 if TYPE_CHECKING:
     from loomgraph.model.graph import Graph
@@ -137,17 +137,22 @@ def buffer_view(arg: Arg, heads: np.ndarray):
     return buf.data[h:h + arg.window]
 
 
-def bind_arg(arg: Arg, *, view: Callable[[Arg], object], t, constant=None):
+def bind_arg(arg: Arg, *, view: Callable[[Arg], object], t, constant=None,
+             python: bool = False):
     """What a kernel argument is at one frame: ``view(arg)`` for a ring (``buf``),
     ``t`` for the frame index, else its value (``constant(arg)`` when given: the
-    compiler passes the name it gives the value); a state record's value is its record."""
+    compiler passes the name it gives the value); a state record's value is its record
+    (for a ``python`` kernel, one that is not a Numba dispatcher, its faster
+    :func:`~loomgraph.model.state.python_record` view)."""
     if arg.kind == "buf":
         return view(arg)
     if arg.kind == "t":
         return t
     if constant is not None:
         return constant(arg)
-    return record_view(arg.value) if arg.kind == "record" else arg.value
+    if arg.kind == "record":
+        return python_record(arg.value) if python else record_view(arg.value)
+    return arg.value
 
 
 def _planned_rings(graph: Graph, context: Context):
