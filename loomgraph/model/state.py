@@ -23,9 +23,9 @@ caches) a new specialisation beside the old one.
 A kernel called from Python (the step-by-step executor, the testing helpers) receives
 :func:`record_view`: a ``numpy.record`` viewing the state's memory, whose fields read and write
 by attribute; the step-by-step executor gives a kernel that is plain Python (not a Numba
-dispatcher) the faster :func:`python_record` view instead.  The compiled loop passes the state as a one-element array and hands the
-kernel its element (Numba's record, again a view), because Numba's parallel loops do not take
-record arguments.
+dispatcher) the faster :func:`python_record` view instead.  The compiled loop passes the state
+as a one-element array and hands the kernel its element (Numba's record, again a view),
+because Numba's parallel loops do not take record arguments.
 """
 
 from __future__ import annotations
