@@ -5,8 +5,9 @@
 Each mutant is one single-line change of the kind a slip makes — an operator swapped, an
 off-by-one, a boolean flipped, a constant changed, a sign — to the scoring code in
 loomgraph/thesis/ (crash.py, evaluation.py, anticipation.py) or the collision layers (ego_motion,
-looming_cue, adaptation, looming_membrane).  For each, the tests that cover the file run
-against a copy of the repository in a temporary folder with the mutant in it; the mutant is
+looming_cue, adaptation, looming_membrane and the excitation it shares with excitation_centre).
+For each, the tests that cover the file run against a copy of the repository in a temporary
+folder with the mutant in it; the mutant is
 *killed* when they fail (or time out).  The repository itself is never edited.  The run
 prints the kill rate per file and every survivor; the target is a kill rate of at least
 90 % per file.  Exit status 1 when a mutant's line is no longer in its file (the list needs
@@ -49,6 +50,7 @@ CRASH, EVALUATION, ANTICIPATION = ("loomgraph/thesis/crash.py",
                                    "loomgraph/thesis/anticipation.py")
 EGO, CUE, ADAPT, MEMBRANE = ("layers/ego_motion.py", "layers/looming_cue.py",
                              "layers/adaptation.py", "layers/looming_membrane.py")
+EXCITATION = "layers/_excitation.py"
 
 MUTANTS = [
     # ---------------------------------------------------------------- crash.py
@@ -223,7 +225,9 @@ MUTANTS = [
        "math.exp(-1.0 / (tau * context.fps))", "math.exp(-1.0 / tau)"),
     _m(MEMBRANE, "the membrane's input not scaled by (1 − k)",
        "decay * potential[0] + (1.0 - decay) * total", "decay * potential[0] + total"),
-    _m(MEMBRANE, "no floor", "excess = cue[i, j] - floor", "excess = cue[i, j]"),
+    _m(MEMBRANE, "no floor", "e = excess(cue[i, j], floor)", "e = excess(cue[i, j], 0.0)"),
+    _m(EXCITATION, "a cell under the floor counts, negatively", "return d if d > 0.0 else 0.0",
+       "return d"),
     _m(MEMBRANE, "nothing excited gives ttc 0", "if drive[0] > 0.0 else np.inf",
        "if drive[0] > 0.0 else 0.0"),
     _m(MEMBRANE, "repeated frames update the membrane", "    if not repeat[0]:\n",
@@ -239,6 +243,8 @@ TESTS = {
     CUE: ["tests/builtin_layers/test_looming_cue.py"],
     ADAPT: ["tests/builtin_layers/test_adaptation.py"],
     MEMBRANE: ["tests/builtin_layers/test_looming_membrane.py"],
+    EXCITATION: ["tests/builtin_layers/test_looming_membrane.py",
+                 "tests/builtin_layers/test_excitation_centre.py"],
 }
 #: left out: the end-to-end runs (a subprocess per clip folder; minutes per mutant)
 DESELECT = "not end_to_end and not prints_per_clip and not can_choose_by_recall"
@@ -334,11 +340,18 @@ def main(argv: list[str] | None = None) -> int:
         for m in mutants:
             path = copy_path(root, m.file)
             original = path.read_text()
+            helper = Path(m.file).name.startswith("_")
             try:
+                if helper:
+                    # Numba's cache checks only a kernel's own file: the kernels that
+                    # call a helper would run their cached copy of the unmutated helper
+                    shutil.rmtree(root / "numba-cache", ignore_errors=True)
                 path.write_text(original.replace(m.old, m.new, 1))
                 passed, seconds = run_tests(root, TESTS[m.file], args.timeout)
             finally:
                 path.write_text(original)
+                if helper:
+                    shutil.rmtree(root / "numba-cache", ignore_errors=True)
             results.setdefault(m.file, []).append((m, not passed))
             print(f"  {'killed ' if not passed else 'SURVIVED'} {m.file}: {m.what} "
                   f"({seconds:.0f} s)", flush=True)

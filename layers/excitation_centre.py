@@ -6,6 +6,8 @@ from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
 
+from ._excitation import excess
+
 
 @njit(cache=True, nogil=True)
 def excitation_centre_kernel(cue, bearing_x, bearing_y, floor):
@@ -15,11 +17,10 @@ def excitation_centre_kernel(cue, bearing_x, bearing_y, floor):
     sy = 0.0
     for i in range(h):
         for j in range(w):
-            excess = cue[i, j] - floor
-            if excess > 0.0:
-                total += excess
-                sx += excess * (j + 0.5)
-                sy += excess * (i + 0.5)
+            e = excess(cue[i, j], floor)     # 0 under the floor: adds nothing
+            total += e
+            sx += e * (j + 0.5)
+            sy += e * (i + 0.5)
     if total > 0.0:
         bearing_x[0] = sx / (total * w)
         bearing_y[0] = sy / (total * h)

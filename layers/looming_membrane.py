@@ -9,6 +9,8 @@ from numba import njit
 
 from loomgraph import Layer, LayerParams, Port, param
 
+from ._excitation import excess
+
 
 @njit(cache=True, nogil=True)
 def looming_membrane_kernel(cue, expansion, repeat, mp, ttc, drive, potential, floor, decay):
@@ -17,10 +19,9 @@ def looming_membrane_kernel(cue, expansion, repeat, mp, ttc, drive, potential, f
     rate = 0.0
     for i in range(h):
         for j in range(w):
-            excess = cue[i, j] - floor
-            if excess > 0.0:
-                total += excess
-                rate += excess * expansion[i, j]
+            e = excess(cue[i, j], floor)     # 0 under the floor: adds nothing
+            total += e
+            rate += e * expansion[i, j]
     if not repeat[0]:
         potential[0] = decay * potential[0] + (1.0 - decay) * total
         drive[0] = rate / total if total > 0.0 else 0.0
