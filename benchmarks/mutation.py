@@ -174,8 +174,7 @@ MUTANTS = [
     _m(EGO, "the noise floor may make the weight negative",
        "np.maximum(magnitude, np.float32(0.0), out=magnitude)", "pass"),
     _m(EGO, "the noise level without the normal median's 0.6745",
-       "return float(np.median(inner)) / (6.0 * 0.6745)",
-       "return float(np.median(inner)) / 6.0"),
+       "return float(middle) / (6.0 * 0.6745)", "return float(middle) / 6.0"),
     _m(EGO, "the noise floor not passed to the kernel", "float(params.noise_floor))", "0.0)"),
     # ---------------------------------------------------------------- looming_cue.py
     _m(CUE, "edge columns' derivative over two spacings",
