@@ -27,6 +27,7 @@ import numpy as np
 import loomgraph
 from loomgraph.thesis.crash import load_clips
 from loomgraph.model.layer import Context
+from loomgraph.testing import call_kernel
 from loomgraph.layers.feature_looms import FeatureLooms
 from loomgraph.layers.object_tracks import ObjectTracks
 from loomgraph.io.media import open_source
@@ -36,7 +37,7 @@ LGMD = Path(__file__).resolve().parents[1] / "graphs" / "collision.yaml"
 #: the sparse feature-track variant: its front end (luminance, scene cut) and its grid
 FEATURES = Path(__file__).resolve().parents[1] / "graphs" / "warning_features.yaml"
 FEATURES_FRONT = ("luminance", "scene_cut.cut")
-FEATURES_GRID = {"min_age": (0.1, 0.2), "top": (0.3, 0.45)}
+FEATURES_GRID = {"min_age": (0.1, 0.2), "top": (0.3, 0.45), "inlier_px": (1.0, 1.7)}
 LEADS = (0.0, 0.5, 1.0, 1.5)
 WINDOW = 2.0                   # s: an alarm earlier than this before contact is premature
 LATE = 5 / 30                  # s: the timely rule accepts an alarm this long after contact
@@ -110,22 +111,20 @@ def either(a, b):
 
 def readout(data, **params):
     """object_tracks on cached front-end outputs: (risk, ttc, miss, bearing_x, bearing_y)
-    per frame, exactly as the graph computes them."""
+    per frame, exactly as the graph computes them (the kernel called as the executors call
+    it, :func:`loomgraph.testing.call_kernel`)."""
     p = ObjectTracks.Params(**params)
-    fps = float(data["fps"])
     u = data["ego_motion.u"]
-    ctx = Context(fps=fps, height=u.shape[1], width=u.shape[2])
+    ctx = Context(fps=float(data["fps"]), height=u.shape[1], width=u.shape[2])
     state = ObjectTracks.initial_state(p, ctx)
-    constants = ObjectTracks.constants(p, ctx)
-    outs = [np.zeros(1) for _ in range(5)]
-    rows = np.zeros((len(u), 5))
     flag = lambda x: np.array([bool(x)])
+    rows = np.zeros((len(u), 5))
     for t in range(len(u)):
-        ObjectTracks.kernel(u[t], data["ego_motion.v"][t], data["ego_motion.weight"][t],
-                            data["cue.expansion"][t], np.array([data["ego_motion.scale"][t]]),
-                            data["luminance"][t], data["ego_motion.warped"][t], flag(data["ego_motion.repeat"][t]),
-                            flag(data["scene_cut.cut"][t]), *outs,
-                            *(state[k] for k in ObjectTracks.state), *constants)
+        inputs = [u[t], data["ego_motion.v"][t], data["ego_motion.weight"][t],
+                  data["cue.expansion"][t], np.array([data["ego_motion.scale"][t]]),
+                  data["luminance"][t], data["ego_motion.warped"][t],
+                  flag(data["ego_motion.repeat"][t]), flag(data["scene_cut.cut"][t])]
+        outs = call_kernel(ObjectTracks, p, ctx, inputs, t=t, state=state)
         rows[t] = [o[0] for o in outs]
     return rows
 
@@ -137,12 +136,10 @@ def feature_readout(data, **params):
     lum = data["luminance"]
     ctx = Context(fps=float(data["fps"]), height=lum.shape[1], width=lum.shape[2])
     state = FeatureLooms.initial_state(p, ctx)
-    constants = FeatureLooms.constants(p, ctx)
-    outs = [np.zeros(1) for _ in range(5)]
     rows = np.zeros((len(lum), 5))
     for t in range(len(lum)):
-        FeatureLooms.kernel(lum[t], np.array([bool(data["scene_cut.cut"][t])]), *outs,
-                            *(state[k] for k in FeatureLooms.state), *constants)
+        inputs = [lum[t], np.array([bool(data["scene_cut.cut"][t])])]
+        outs = call_kernel(FeatureLooms, p, ctx, inputs, t=t, state=state)
         rows[t] = [o[0] for o in outs]
     return rows
 

@@ -23,7 +23,8 @@ nodes:
 
   looms:
     layer: feature_looms
-    params: {top: 0.45}                 # tuned (leave-one-clip-out, docs/warning.md)
+    params: {top: 0.45, inlier_px: 1.7} # top: tuned (leave-one-clip-out); inlier_px: chosen on
+                                        # the synthetic tuning half (docs/warning.md)
     inputs:
       luminance: luminance
       cut: scene_cut.cut

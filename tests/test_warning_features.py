@@ -1,0 +1,61 @@
+"""graphs/warning_features.yaml, the sparse feature-track warning (not the thesis), on two
+clips of the synthetic drive set rendered afresh.  The set's figures (docs/warning.md) are
+measured by ``loomgraph evaluate warning_features --clips DIR --split test``."""
+
+import numpy as np
+import pytest
+
+import loomgraph
+from loomgraph.stimuli import generate
+from loomgraph.stimuli.drive import DriveParams, contact_frame, object_track
+from loomgraph.stimuli.drive_set import planned
+
+from .conftest import GRAPHS
+
+SIZE = (96, 128)          # the drive set's size; the graph works at 240 × 432
+
+
+@pytest.fixture(scope="module")
+def graph():
+    return loomgraph.load(GRAPHS / "warning_features.yaml")
+
+
+def _clip(name):
+    clip = {c.name: c for c in planned("v2")}[name]
+    frames = np.round(generate("drive", clip.params, size=SIZE, fps=clip.fps, seed=clip.seed))
+    params = DriveParams(**clip.params)
+    truth = object_track(params, size=SIZE, fps=clip.fps, seed=clip.seed)
+    return frames, clip.fps, contact_frame(params, clip.fps), truth
+
+
+def test_a_car_cutting_in_is_warned_of_half_a_second_ahead_and_pointed_at(graph):
+    # the tracker's inlier distance scales with how sharp the frames are: with the layer's
+    # default 1 px these upscaled frames give no warning at all
+    frames, fps, contact, truth = _clip("cut_in_day_t1")
+    r = graph.run(frames, fps=fps)
+    assert r.alarm_frame is not None, f"no warning; risk peaked at {r.outputs['risk'].max():.2f}"
+    lead = (contact - r.alarm_frame) / fps
+    assert 0.5 <= lead <= 2.0, lead
+    box = truth[r.alarm_frame]
+    bx, by = r.outputs["bearing_x"][r.alarm_frame], r.outputs["bearing_y"][r.alarm_frame]
+    margin = 0.05
+    assert box["x0"] / SIZE[1] - margin <= bx <= box["x1"] / SIZE[1] + margin, (bx, box)
+    assert box["y0"] / SIZE[0] - margin <= by <= box["y1"] / SIZE[0] + margin, (by, box)
+
+
+def test_a_car_passing_in_the_next_lane_raises_no_warning(graph):
+    frames, fps, contact, _ = _clip("pass_day_t1")
+    assert contact is None
+    r = graph.run(frames, fps=fps)
+    assert r.alarm_frame is None, f"warned at frame {r.alarm_frame}"
+
+
+def test_the_cross_validation_benchmark_replays_the_layer_as_the_graph_runs_it(graph):
+    from loomgraph.benchmarks.warning_cv import feature_readout
+    frames, fps, _, _ = _clip("cut_in_day_t1")
+    r = graph.run(frames[40:80], fps=fps, probes=["luminance"])
+    data = {"luminance": r.probes["luminance"], "scene_cut.cut": r.outputs["cut"], "fps": fps}
+    replayed = feature_readout(data, top=0.45, inlier_px=1.7)
+    assert r.outputs["risk"].max() > 0                       # the comparison is not vacuous
+    np.testing.assert_array_equal(replayed[:, 0], r.outputs["risk"])
+    np.testing.assert_array_equal(replayed[:, 3], r.outputs["bearing_x"])
