@@ -85,3 +85,13 @@ def test_quiet_on_the_real_clips_without_a_collision(crash_dir, warning, clip):
     (found,) = [c for c in load_clips(crash_dir) if c.name == clip]
     r = warning.run(open_source(found.path))
     assert Outcome(found, r.frames, r.alarm_frame).verdict == "TN", f"alarm at {r.alarm_frame}"
+
+
+def test_the_cross_validation_benchmark_replays_the_tracks_as_the_graph_runs_them(warning):
+    from loomgraph.benchmarks.warning_cv import FRONT, readout
+    r = warning.run(generate("looming", PLAIN), fps=30, probes=FRONT)
+    data = {**r.probes, "fps": 30.0}
+    replayed = readout(data, min_speed=0.15)
+    assert r.outputs["risk"].max() > 0                       # the comparison is not vacuous
+    np.testing.assert_array_equal(replayed[:, 0], r.outputs["risk"])
+    np.testing.assert_array_equal(replayed[:, 3], r.outputs["bearing_x"])
