@@ -31,6 +31,7 @@ from loomgraph.testing import call_kernel
 from loomgraph.layers.feature_looms import FeatureLooms
 from loomgraph.layers.object_tracks import ObjectTracks
 from loomgraph.io.media import open_source
+from loomgraph.io.output import atomic_write_text
 
 GRAPH = Path(__file__).resolve().parents[1] / "graphs" / "warning.yaml"
 LGMD = Path(__file__).resolve().parents[1] / "graphs" / "collision.yaml"
@@ -100,7 +101,7 @@ def lgmd_alarm(clip, cache: Path):
         return json.loads(path.read_text())["alarm"]
     alarm = loomgraph.load(LGMD).run(open_source(clip.path)).alarm_frame
     cache.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps({"alarm": alarm}))
+    atomic_write_text(path, json.dumps({"alarm": alarm}))
     return alarm
 
 
@@ -144,33 +145,52 @@ def feature_readout(data, **params):
     return rows
 
 
-def features_main(clips, out, cache, lowest=0.3):
+#: ablations of the sparse variant: one change of its layer each, the rest of the grid searched
+FEATURES_ABLATIONS = {
+    "warning_features": {},
+    "no course test (max_miss 0)": {"max_miss": 0.0},
+    "no steadiness (min_age 0)": {"min_age": 0.0},
+    "no sky line (top 0)": {"top": 0.0},
+}
+
+
+def features_main(clips, out, cache, lowest=0.3, ablations=True):
     """The sparse feature-track variant (warning_features.yaml): the same leave-one-clip-out
-    protocol over FEATURES_GRID and the thresholds from ``lowest`` to 0.9."""
+    protocol over FEATURES_GRID and the thresholds from ``lowest`` to 0.9, for the graph
+    and (``ablations``) each of FEATURES_ABLATIONS."""
     graph = loomgraph.load(FEATURES)
     datas = {c.name: front(graph, c, "original", cache, FEATURES_FRONT, "_features")
              for c in clips}
-    risks = {}
-    for values in itertools.product(*FEATURES_GRID.values()):
-        params = tuple(sorted(zip(FEATURES_GRID, values)))
-        risks[params] = {c.name: feature_readout(datas[c.name], **dict(params)) for c in clips}
-        print("  grid point", dict(params), flush=True)
     thresholds = np.round(np.arange(lowest, 0.91, 0.05), 2)
-    points = [(p, th) for p in risks for th in thresholds]
-    alarms, chosen = cross_validate(clips, risks, points)
-    cv = summary(clips, verdicts(clips, alarms))
-    params, th = choose(points, risks, clips)
-    ins_alarms = {c.name: first_alarm(risks[params][c.name][:, 0], th) for c in clips}
-    ins = summary(clips, verdicts(clips, ins_alarms))
-    rows = [(f"warning_features, thresholds {lowest:g}–0.9, cross-validated", cv),
-            (f"warning_features, thresholds {lowest:g}–0.9, in-sample", ins)]
+    rows, details = [], []
+    for name, edit in FEATURES_ABLATIONS.items():
+        if edit and not ablations:
+            continue
+        grid = {k: ((edit[k],) if k in edit else v) for k, v in FEATURES_GRID.items()}
+        fixed = {k: v for k, v in edit.items() if k not in grid}
+        risks = {}
+        for values in itertools.product(*grid.values()):
+            params = tuple(sorted(zip(grid, values)))
+            risks[params] = {c.name: feature_readout(datas[c.name], **dict(params), **fixed)
+                             for c in clips}
+            print(f"  {name}: grid point", dict(params), flush=True)
+        points = [(p, th) for p in risks for th in thresholds]
+        alarms, chosen = cross_validate(clips, risks, points)
+        cv = summary(clips, verdicts(clips, alarms))
+        params, th = choose(points, risks, clips)
+        ins_alarms = {c.name: first_alarm(risks[params][c.name][:, 0], th) for c in clips}
+        ins = summary(clips, verdicts(clips, ins_alarms))
+        rows += [(f"{name}, thresholds {lowest:g}–0.9, cross-validated", cv),
+                 (f"{name}, thresholds {lowest:g}–0.9, in-sample", ins)]
+        details += [f"\n{name}: in-sample point {dict(params)}, threshold {th}.",
+                    f"In-sample verdicts: {verdicts(clips, ins_alarms)}",
+                    f"Cross-validated verdicts: {verdicts(clips, alarms)}",
+                    f"Cross-validated points: {chosen}"]
+        print(table(rows[-2:]), flush=True)
     report = ["## The sparse feature-track variant (warning_features.yaml)\n", table(rows),
-              f"\nIn-sample point: {dict(params)}, threshold {th}.",
-              f"In-sample verdicts: {verdicts(clips, ins_alarms)}",
-              f"Cross-validated verdicts: {verdicts(clips, alarms)}",
-              f"Cross-validated points: {chosen}"]
+              *details]
     out.mkdir(parents=True, exist_ok=True)
-    (out / f"features_{lowest:g}.md").write_text("\n".join(report) + "\n")
+    atomic_write_text(out / f"features_{lowest:g}.md", "\n".join(report) + "\n")
     print("\n".join(report))
 
 
@@ -289,7 +309,8 @@ def main(argv=None):
     cache = out / "cache"
     clips = load_clips(args.clips)
     if args.features:
-        features_main(clips, out, cache, args.lowest_threshold)
+        features_main(clips, out, cache, args.lowest_threshold,
+                      ablations=not args.no_ablations)
         return
     graph = loomgraph.load(GRAPH)
     t0 = time.time()
@@ -369,8 +390,8 @@ def main(argv=None):
         report += lines
         figures["robustness"] = kept_all
     out.mkdir(parents=True, exist_ok=True)
-    (out / "report.md").write_text("\n".join(report) + "\n")
-    (out / "figures.json").write_text(json.dumps(figures, indent=1, default=str))
+    atomic_write_text(out / "report.md", "\n".join(report) + "\n")
+    atomic_write_text(out / "figures.json", json.dumps(figures, indent=1, default=str))
     print("\n".join(report))
     print(f"written {out / 'report.md'} ({time.time() - t0:.0f} s)")
 
