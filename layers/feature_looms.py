@@ -15,7 +15,11 @@ from ._collision_course import approach_risk
 # the columns of the point table (one row per tracked corner)
 _ALIVE, _AGE, _STREAK, _SPEED = range(4)
 # the numbers kept from frame to frame
-MEMORY = state_record(started=np.float64)   # 1 once a frame of this scene was seen, else 0
+MEMORY = state_record(started=np.float64,   # 1 once a frame of this scene was seen, else 0
+                      gap=np.float64,       # frame intervals since the last new frame
+                      # the outputs of the last new frame, held over a repeated one
+                      risk=np.float64, ttc=np.float64, miss=np.float64,
+                      bearing_x=np.float64, bearing_y=np.float64)
 
 
 def _track(last, current, hist, info):
@@ -61,6 +65,12 @@ def _replenish(current, hist, info, spacing):
     info[rows, _ALIVE] = 1.0
 
 
+def _hold(memory, risk, ttc, miss, bearing_x, bearing_y):
+    """Keeps this frame's outputs, for a repeated frame to give again."""
+    memory.risk, memory.ttc, memory.miss = risk[0], ttc[0], miss[0]
+    memory.bearing_x, memory.bearing_y = bearing_x[0], bearing_y[0]
+
+
 def _groups(xy, cell, shape):
     """Connected groups of points on a grid of ``cell`` px (8-connected cells, OpenCV's
     connected components): a label per point."""
@@ -87,7 +97,7 @@ def _log_scale(now, then, inlier_px):
 
 
 def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
-                         hist, info, last, memory,
+                         hist, info, last, stamps, memory,
                          fps, window, spacing, inlier_px, min_speed, cell, min_points,
                          horizon, max_miss, min_age, top):
     h, w = luminance.shape
@@ -97,10 +107,22 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
         info[...] = 0.0                  # a new scene: every point starts afresh
         last[...] = current
         memory.started = 1.0
+        memory.gap = 0.0
+        stamps[...] = 0.0
+        _hold(memory, risk, ttc, miss, bearing_x, bearing_y)
         _replenish(current, hist, info, spacing)
         return
+    memory.gap += 1.0
     if not np.any(current != last):      # a repeated frame: nothing moved, hold
+        risk[0], ttc[0], miss[0] = memory.risk, memory.ttc, memory.miss
+        bearing_x[0], bearing_y[0] = memory.bearing_x, memory.bearing_y
         return
+    # the motion since the last new frame spans `gap` frame intervals (more than one after
+    # a repeated frame); speeds are per second and spans in seconds, whatever the repeats
+    gap = memory.gap
+    memory.gap = 0.0
+    stamps[:-1] = stamps[1:]
+    stamps[-1] = stamps[-2] + gap
     live = _track(last, current, hist, info)
     last[...] = current
     if live.size >= 8:
@@ -115,8 +137,8 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
             scale = math.hypot(fit[0, 0], fit[1, 0]) - 1.0
             centre = np.array([0.5 * (w - 1), 0.5 * (h - 1)])
             velocity = residual + scale * (p0 - centre)
-            k = 1.0 - math.exp(-1.0 / (0.1 * fps))   # 0.1 s smoothing of each point's speed
-            speed = np.hypot(*residual.T) * fps
+            k = 1.0 - math.exp(-gap / (0.1 * fps))   # 0.1 s smoothing of each point's speed
+            speed = np.hypot(*residual.T) * fps / gap
             info[live, _SPEED] += k * (speed - info[live, _SPEED])
             ripe = info[live, _AGE] >= window
             moving = ripe & (info[live, _SPEED] > min_speed)
@@ -136,11 +158,11 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                         continue
                     ls, keep = found
                     mine, rows = mine[keep], rows[keep]
-                    tau = window / (fps * ls)
+                    tau = (stamps[-1] - stamps[-1 - window]) / (fps * ls)
                     lo, hi = p1[mine].min(axis=0), p1[mine].max(axis=0)
                     width = max(hi[0] - lo[0], 0.05 * w)
                     c = p1[mine].mean(axis=0)
-                    vx = float(np.median(velocity[mine, 0])) * fps
+                    vx = float(np.median(velocity[mine, 0])) * fps / gap
                     m = abs(vx) * tau / width
                     below = 1.0 if c[1] >= top * h else 0.0
                     r = approach_risk(tau, m, horizon, max_miss) * below
@@ -150,8 +172,9 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                         if min_age > 0 else 1.0
                     if r * steady > best[0]:
                         best = (r * steady, tau, m, (c[0] + 0.5) / w, (c[1] + 0.5) / h)
-            info[live, _STREAK] = np.where(streak > 0, info[live, _STREAK] + 1.0, 0.0)
+            info[live, _STREAK] = np.where(streak > 0, info[live, _STREAK] + gap, 0.0)
             risk[0], ttc[0], miss[0], bearing_x[0], bearing_y[0] = best
+    _hold(memory, risk, ttc, miss, bearing_x, bearing_y)
     _replenish(current, hist, info, spacing)
 
 
@@ -178,7 +201,10 @@ class FeatureLooms(Layer):
     max_miss)²)+ · [ȳ ≥ top · height] · min(1, streak / min_age)``, the streak being the
     median count of frames its points have been in a risky group.  Outputs: the largest
     risk, its ``ttc``, ``miss`` and centre ``bearing_x, bearing_y`` (fractions of the frame;
-    −1 with no risk).  A repeated frame holds; a ``cut`` restarts every point.  A
+    −1 with no risk).  A repeated frame holds, and the motion after it spans the frame
+    intervals since the last new frame: speeds are per second, the window's span (``τ``'s
+    numerator) in seconds and the streak in frame intervals, so a clip whose frames come in
+    pairs gives what the same clip at half the rate gives.  A ``cut`` restarts every point.  A
     library-calling kernel (OpenCV's corners, Lucas–Kanade, RANSAC fit, components; the
     point table and the grouping's bookkeeping are a few lines no library holds).
     """
@@ -191,7 +217,7 @@ class FeatureLooms(Layer):
                "miss": Port("scalar", "its lateral offset at contact, object widths"),
                "bearing_x": Port("scalar", "its centre, fraction of the frame width (−1: none)"),
                "bearing_y": Port("scalar", "its centre, fraction of the frame height (−1: none)")}
-    state = ("hist", "info", "last", "memory")
+    state = ("hist", "info", "last", "stamps", "memory")
 
     class Params(LayerParams):
         max_points: int = param(400, ge=8, le=10000, doc="corners tracked at once")
@@ -222,7 +248,7 @@ class FeatureLooms(Layer):
         n = int(params.max_points)
         return {"hist": np.zeros((n, frames + 1, 2)), "info": np.zeros((n, 4)),
                 "last": np.zeros((context.height, context.width), np.uint8),
-                "memory": np.zeros(*MEMORY)}
+                "stamps": np.zeros(frames + 1), "memory": np.zeros(*MEMORY)}
 
     @staticmethod
     def constants(params, context):

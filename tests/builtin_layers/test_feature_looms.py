@@ -65,3 +65,22 @@ def test_a_scene_cut_restarts_the_points():
     # the points seen before the cut are gone: no object is old enough for a window
     assert out[14:, 0].max() == 0.0
     assert _run(GROWTH, 0.0, frames=20)[0][14:, 0].max() > 0.0
+
+
+
+def test_a_repeated_frame_in_place_of_a_lost_one_keeps_the_time_to_contact():
+    # a capture pipeline that repeats the last frame when one is late: the scene moves on, so
+    # the motion after the repeat spans two frame intervals
+    background, disk = _texture(0), _texture(1)
+    scene = [_frame(background, disk, 80.0, 60.0, 22.0 * (1.0 + GROWTH) ** (t + 1))
+             for t in range(24)]
+    captured = [scene[t - 1] if t % 4 == 3 else scene[t] for t in range(24)]
+    results = []
+    for frames in (scene, captured):
+        step = Stepper(FeatureLooms, size=SIZE, fps=FPS)
+        for lum in frames:
+            out = [float(o[0]) for o in step(lum, np.array([False]))]
+        results.append(out)
+    (risk, ttc, *_), (risk_r, ttc_r, *_) = results
+    assert risk > 0.3 and risk_r > 0.3
+    assert abs(ttc_r - ttc) < 0.1 * ttc, (ttc, ttc_r)
