@@ -3,6 +3,7 @@ leave-one-clip-out cross-validation of its readout, ablations and robustness che
 
     python -m loomgraph.benchmarks.warning_cv [--clips DIR] [--out out/warning_cv]
                                               [--no-robustness]
+    python -m loomgraph.benchmarks.warning_cv --features [--no-ablations]   # warning_features.yaml
 
 The expensive front end (scene cut, ego-motion, expansion) runs once per clip and transform
 and is cached in ``<out>/cache/*.npz``; the object tracks and the threshold are run from the
