@@ -32,3 +32,12 @@ def test_crash_tuning_split():
     assert not train & holdout and len(train | holdout) == 12
     assert sweep.spec.tuning.train == "train" and sweep.spec.tuning.holdout == "holdout"
     assert sweep.points[0].label == "baseline" and len(sweep.points) == 41
+
+
+@pytest.mark.skipif(not CRASH.is_dir(), reason="needs ../shared/data/crash")
+def test_warning_features_cv():
+    sweep = load_sweep(EXAMPLES / "warning_features_cv.yaml")
+    assert set(sweep.models) == {"warning_features"}
+    keys = {k for p in sweep.points for k in p.values}
+    assert keys == {"looms.inlier_px", "warn.threshold"} and len(sweep.points) == 4
+    assert len(sweep.datasets["clips"]) == 12
