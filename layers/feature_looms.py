@@ -203,8 +203,8 @@ class FeatureLooms(Layer):
     risk, its ``ttc``, ``miss`` and centre ``bearing_x, bearing_y`` (fractions of the frame;
     −1 with no risk).  A repeated frame holds, and the motion after it spans the frame
     intervals since the last new frame: speeds are per second, the window's span (``τ``'s
-    numerator) in seconds and the streak in frame intervals, so a clip whose frames come in
-    pairs gives what the same clip at half the rate gives.  A ``cut`` restarts every point.  A
+    numerator) in seconds and the streak in frame intervals, so a repeated frame standing in
+    for a lost one leaves the time to contact as it was.  A ``cut`` restarts every point.  A
     library-calling kernel (OpenCV's corners, Lucas–Kanade, RANSAC fit, components; the
     point table and the grouping's bookkeeping are a few lines no library holds).
     """
