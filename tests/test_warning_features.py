@@ -20,12 +20,21 @@ def graph():
     return loomgraph.load(GRAPHS / "warning_features.yaml")
 
 
-def _clip(name):
+def _clip(name, fps=None):
+    """A drive-set clip rendered afresh (at its own frame rate, or at ``fps``): its frames,
+    frame rate, contact frame and the object's ground truth."""
     clip = {c.name: c for c in planned("v2")}[name]
-    frames = np.round(generate("drive", clip.params, size=SIZE, fps=clip.fps, seed=clip.seed))
+    fps = fps or clip.fps
+    frames = np.round(generate("drive", clip.params, size=SIZE, fps=fps, seed=clip.seed))
     params = DriveParams(**clip.params)
-    truth = object_track(params, size=SIZE, fps=clip.fps, seed=clip.seed)
-    return frames, clip.fps, contact_frame(params, clip.fps), truth
+    truth = object_track(params, size=SIZE, fps=fps, seed=clip.seed)
+    return frames, fps, contact_frame(params, fps), truth
+
+
+def _lead(graph, frames, fps, contact):
+    r = graph.run(frames, fps=fps)
+    assert r.alarm_frame is not None, f"no warning; risk peaked at {r.outputs['risk'].max():.2f}"
+    return (contact - r.alarm_frame) / fps
 
 
 def test_a_car_cutting_in_is_warned_of_half_a_second_ahead_and_pointed_at(graph):
@@ -59,3 +68,23 @@ def test_the_cross_validation_benchmark_replays_the_layer_as_the_graph_runs_it(g
     assert r.outputs["risk"].max() > 0                       # the comparison is not vacuous
     np.testing.assert_array_equal(replayed[:, 0], r.outputs["risk"])
     np.testing.assert_array_equal(replayed[:, 3], r.outputs["bearing_x"])
+
+
+@pytest.mark.parametrize("fps", [15, 30, 60])
+def test_the_cut_in_is_warned_half_a_second_ahead_at_15_30_and_60_fps(graph, fps):
+    frames, fps, contact, _ = _clip("cut_in_day_t1", fps)
+    assert 0.5 <= _lead(graph, frames, fps, contact) <= 2.0
+
+
+def test_the_cut_in_played_backwards_stays_quiet(graph):
+    frames, fps, contact, _ = _clip("cut_in_day_t1")
+    r = graph.run(frames[:contact + 1][::-1], fps=fps)
+    assert r.alarm_frame is None, f"warned at frame {r.alarm_frame}"
+
+
+@pytest.mark.xfail(strict=True, reason="measured: no warning at 15 fps (1.03 and 1.05 s ahead at "
+                   "30 and 60 fps); on every fourth frame of the 60 fps clip 41 % of the corners "
+                   "pass the tracker's forward-backward check, against 80 % at 60 fps")
+def test_the_braking_car_ahead_is_warned_at_15_fps(graph):
+    frames, fps, contact, _ = _clip("approach_day_t1", 15)
+    assert 0.5 <= _lead(graph, frames, fps, contact) <= 2.0
