@@ -4,8 +4,9 @@
 
 Each mutant is one single-line change of the kind a slip makes — an operator swapped, an
 off-by-one, a boolean flipped, a constant changed, a sign — to the scoring code in
-loomgraph/thesis/ (crash.py, evaluation.py, anticipation.py) or the collision layers (ego_motion,
-looming_cue, adaptation, looming_membrane and the excitation it shares with excitation_centre).
+loomgraph/thesis/ (crash.py, evaluation.py, anticipation.py), the collision layers (ego_motion,
+looming_cue, adaptation, looming_membrane and the excitation it shares with excitation_centre)
+or the sparse warning's feature_looms.
 For each, the tests that cover the file run against a copy of the repository in a temporary
 folder with the mutant in it; the mutant is
 *killed* when they fail (or time out).  The repository itself is never edited.  The run
@@ -51,6 +52,7 @@ CRASH, EVALUATION, ANTICIPATION = ("loomgraph/thesis/crash.py",
 EGO, CUE, ADAPT, MEMBRANE = ("layers/ego_motion.py", "layers/looming_cue.py",
                              "layers/adaptation.py", "layers/looming_membrane.py")
 EXCITATION = "layers/_excitation.py"
+LOOMS = "layers/feature_looms.py"
 
 MUTANTS = [
     # ---------------------------------------------------------------- crash.py
@@ -231,6 +233,27 @@ MUTANTS = [
        "if drive[0] > 0.0 else 0.0"),
     _m(MEMBRANE, "repeated frames update the membrane", "    if not repeat[0]:\n",
        "    if True:\n"),
+    # ---------------------------------------------------------------- feature_looms.py
+    _m(LOOMS, "τ over the window's frames, not its seconds",
+       "tau = (stamps[-1] - stamps[-1 - window]) / (fps * ls)", "tau = window / (fps * ls)"),
+    _m(LOOMS, "the speed after a repeat not divided by the intervals it spans",
+       "speed = np.hypot(*residual.T) * fps / gap", "speed = np.hypot(*residual.T) * fps"),
+    _m(LOOMS, "a repeated frame gives no risk",
+       "risk[0], ttc[0], miss[0] = memory.risk, memory.ttc, memory.miss",
+       "risk[0], ttc[0], miss[0] = 0.0, memory.ttc, memory.miss"),
+    _m(LOOMS, "a drift to one side counts as on course", "m = abs(vx) * tau / width",
+       "m = vx * tau / width"),
+    _m(LOOMS, "the sky line flipped", "below = 1.0 if c[1] >= top * h else 0.0",
+       "below = 1.0 if c[1] <= top * h else 0.0"),
+    _m(LOOMS, "a shrinking object is a risk", "if found is None or found[0] <= 0.0 or",
+       "if found is None or"),
+    _m(LOOMS, "a cut does not restart the points", "if cut[0] or memory.started == 0.0:",
+       "if memory.started == 0.0:"),
+    _m(LOOMS, "the streak never resets",
+       "np.where(streak > 0, info[live, _STREAK] + gap, 0.0)",
+       "info[live, _STREAK] + gap"),
+    _m(LOOMS, "the camera's expansion left out of the object's velocity",
+       "velocity = residual + scale * (p0 - centre)", "velocity = residual"),
 ]
 
 #: the tests that cover each file (fast ones: no clip folders, no subprocess runs)
@@ -244,6 +267,7 @@ TESTS = {
     MEMBRANE: ["tests/builtin_layers/test_looming_membrane.py"],
     EXCITATION: ["tests/builtin_layers/test_looming_membrane.py",
                  "tests/builtin_layers/test_excitation_centre.py"],
+    LOOMS: ["tests/builtin_layers/test_feature_looms.py", "tests/test_warning_features.py"],
 }
 #: left out: the end-to-end runs (a subprocess per clip folder; minutes per mutant)
 DESELECT = "not end_to_end and not prints_per_clip and not can_choose_by_recall"

@@ -84,3 +84,26 @@ def test_a_repeated_frame_in_place_of_a_lost_one_keeps_the_time_to_contact():
     (risk, ttc, *_), (risk_r, ttc_r, *_) = results
     assert risk > 0.3 and risk_r > 0.3
     assert abs(ttc_r - ttc) < 0.1 * ttc, (ttc, ttc_r)
+
+
+def test_a_loom_drifting_left_misses_by_a_positive_offset():
+    out, _ = _run(GROWTH, -0.4)
+    risky = out[out[:, 0] > 0]
+    assert len(risky) > 0
+    assert np.all(risky[:, 2] > 0), risky[:, 2]              # |ẋ| τ / width, a distance
+
+
+def test_a_repeated_frame_in_place_of_a_lost_one_keeps_the_points_speeds():
+    # the speed after the repeat is the distance moved over the two intervals it spans
+    background, disk = _texture(0), _texture(1)
+    scene = [_frame(background, disk, 80.0 + 0.8 * t, 60.0, 22.0) for t in range(16)]
+    captured = [scene[t - 1] if t == 12 else scene[t] for t in range(16)]
+    speeds = []
+    for frames in (scene, captured):
+        step = Stepper(FeatureLooms, size=SIZE, fps=FPS)
+        for lum in frames[:14]:
+            step(lum, np.array([False]))
+        info = step.state["info"]
+        speed = info[info[:, 0] > 0, 3]                   # px/s, smoothed over 0.1 s
+        speeds.append(np.median(speed[speed > 10.0]))     # the disk's (24 px/s); not the still
+    assert abs(speeds[1] - speeds[0]) < 0.15 * speeds[0], speeds     # background's noise
