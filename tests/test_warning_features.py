@@ -1,5 +1,5 @@
-"""graphs/warning_features.yaml, the sparse feature-track warning (not the thesis), on two
-clips of the synthetic drive set rendered afresh.  The set's figures (docs/warning.md) are
+"""graphs/warning_features.yaml, the sparse feature-track warning (not the thesis), on clips
+of the synthetic drive set rendered afresh.  The set's figures (docs/warning.md) are
 measured by ``loomgraph evaluate warning_features --clips DIR --split test``."""
 
 import numpy as np
@@ -38,8 +38,8 @@ def _lead(graph, frames, fps, contact):
 
 
 def test_a_car_cutting_in_is_warned_of_half_a_second_ahead_and_pointed_at(graph):
-    # the tracker's inlier distance scales with how sharp the frames are: with the layer's
-    # default 1 px these upscaled frames give no warning at all
+    # the graph's inlier distance (1.7 px) suits these upscaled frames; at the layer's
+    # default of 1 px they give no warning at all
     frames, fps, contact, truth = _clip("cut_in_day_t1")
     r = graph.run(frames, fps=fps)
     assert r.alarm_frame is not None, f"no warning; risk peaked at {r.outputs['risk'].max():.2f}"
