@@ -60,8 +60,10 @@ def call_kernel(layer: type[Layer], params, ctx: Context, inputs, *, t: int = 5,
         out[...] = np.nan if port.dtype.kind == "f" else 0
         outputs.append(out)
     state = dict(state) if state is not None else layer.initial_state(params, ctx)
-    args = kernel_args(layer, inputs, outputs, state, t, layer.constants(params, ctx))
     kernel = layer.kernel.py_func if python and hasattr(layer.kernel, "py_func") else layer.kernel
+    # the state record as the step-by-step executor gives it to this kind of kernel
+    plain = not hasattr(kernel, "py_func")
+    args = kernel_args(layer, inputs, outputs, state, t, layer.constants(params, ctx), plain)
     kernel(*args)
     return outputs
 

@@ -145,3 +145,26 @@ def test_a_plain_python_kernel_gets_the_fast_view_and_a_numba_kernel_its_record(
     slow.frames = 4
     assert (fast.frames, slow.total) == (4, 2.5) and memory["total"] == 2.5
     assert "frames=" in repr(fast)
+
+
+def test_the_testing_helper_hands_a_plain_kernel_its_record_as_the_executor_does():
+    from loomgraph.model.layer import Context
+    from loomgraph.model.state import RecordView
+    from loomgraph.testing import call_kernel
+    seen = []
+
+    def spy(x, mean, frames, bright, memory):
+        seen.append(memory)
+        _tally_python(x, mean, frames, bright, memory)
+
+    class Spy(_Tally):
+        name = "tally_spy_helper"
+        kernel = spy
+
+    ctx = Context(fps=30.0, height=4, width=5)
+    params = Spy.Params()
+    state = Spy.initial_state(params, ctx)
+    for frame in _frames()[:3]:
+        call_kernel(Spy, params, ctx, [frame[:4, :5].astype(np.float32)], state=state)
+    assert all(isinstance(m, RecordView) for m in seen)
+    assert state["memory"]["frames"] == 3                      # it wrote the state

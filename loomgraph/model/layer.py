@@ -87,14 +87,15 @@ def param(default: Any, *, unit: str = "", doc: str = "", choice: bool = False, 
 
 
 def kernel_args(layer: type["Layer"], inputs, outputs, state: Mapping[str, Any], t,
-                constants) -> list:
+                constants, python: bool = False) -> list:
     """The arguments of ``layer.kernel`` in calling order — the one statement of the
     calling convention: ``*inputs, *outputs, *state (in layer.state's order), [t,]
     *constants``.  A row pass takes ``(y0, y1, part, *these)`` and a finish
     ``(part, *these)``.  ``state`` maps each state name to its value; ``t`` is
     passed only when the layer uses the frame index; a state record (an array of shape
-    ``()`` with named fields, :mod:`loomgraph.model.state`) is passed as its record."""
-    args = [*inputs, *outputs, *(kernel_value(state[name]) for name in layer.state)]
+    ``()`` with named fields, :mod:`loomgraph.model.state`) is passed as its record (its
+    plain-Python view when ``python``: the kernel called is not a Numba dispatcher)."""
+    args = [*inputs, *outputs, *(kernel_value(state[name], python) for name in layer.state)]
     if layer.uses_frame_index:
         args.append(t)
     args += list(constants)

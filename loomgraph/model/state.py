@@ -100,7 +100,10 @@ def _view_class(dtype: np.dtype) -> type:
     return cls
 
 
-def kernel_value(value):
+def kernel_value(value, python: bool = False):
     """What a kernel receives for the state value ``value``: its record when it is a state
-    record, else the value itself."""
-    return record_view(value) if is_record(value) else value
+    record (for a ``python`` kernel, one that is not a Numba dispatcher, the
+    :func:`python_record` view the step-by-step executor gives it), else the value itself."""
+    if not is_record(value):
+        return value
+    return python_record(value) if python else record_view(value)
