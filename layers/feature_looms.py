@@ -84,6 +84,23 @@ def _groups(xy, cell, shape):
     return labels[gy, gx]
 
 
+def _motion_groups(xy, moved, radius, max_diff):
+    """Connected groups of points, two points linked when they lie within ``radius`` px of
+    each other and their motions ``moved`` differ by less than ``max_diff``: a label per
+    point.  (Connected components of this small point graph by label
+    propagation: OpenCV's components work on images, and the core install has no graph
+    library.)"""
+    near = np.hypot(*(xy[:, None, :] - xy[None, :, :]).transpose(2, 0, 1)) < radius
+    alike = np.hypot(*(moved[:, None, :] - moved[None, :, :]).transpose(2, 0, 1)) < max_diff
+    link = near & alike
+    labels = np.arange(len(xy))
+    while True:
+        spread = np.where(link, labels[None, :], len(xy)).min(axis=1)
+        if np.array_equal(spread, labels):
+            return labels
+        labels = spread
+
+
 def _log_scale(now, then, inlier_px):
     """The object's scale change from ``then`` to ``now``: a similarity ``now = σ R then + t``
     fitted to its points by RANSAC (OpenCV's estimateAffinePartial2D, inliers within
@@ -99,7 +116,7 @@ def _log_scale(now, then, inlier_px):
 def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                          hist, info, last, stamps, memory,
                          fps, window, spacing, inlier_px, min_speed, cell, min_points,
-                         horizon, max_miss, min_age, top):
+                         horizon, max_miss, min_age, top, link):
     h, w = luminance.shape
     current = np.clip(luminance, 0, 255).astype(np.uint8)
     risk[0], ttc[0], miss[0], bearing_x[0], bearing_y[0] = 0.0, math.inf, math.inf, -1.0, -1.0
@@ -146,7 +163,15 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
             streak = np.zeros(live.size)
             if moving.sum() >= min_points:
                 idx = np.flatnonzero(moving)
-                labels = _groups(p1[idx], cell, (h, w))
+                if link > 0.0:
+                    rows = live[idx]
+                    # each point's displacement over the window: two neighbours are one
+                    # object only when they moved alike (a car beside a roadside wall)
+                    span = stamps[-1] - stamps[-1 - window]
+                    labels = _motion_groups(p1[idx], hist[rows, -1] - hist[rows, -1 - window],
+                                            2.0 * cell, link * span)
+                else:
+                    labels = _groups(p1[idx], cell, (h, w))
                 for g in np.unique(labels):
                     mine = idx[labels == g]
                     if mine.size < min_points:
@@ -190,7 +215,11 @@ class FeatureLooms(Layer):
     inliers within ``inlier_px`` px); a point's residual is ``r = p' − (A p + t)``, its
     speed ``|r| · fps`` smoothed over 0.1 s.  Objects: the points older than the window and
     faster than ``min_speed`` frame widths/s, grouped by 8-connected cells of ``cell``
-    frame widths (OpenCV's connected components); a group needs ``min_points`` points.
+    frame widths (OpenCV's connected components); with ``link`` > 0, two of them are linked
+    instead when they lie within ``2 · cell`` of each other and their displacements over the
+    window differ by less than ``link · window`` frame widths, and the groups are the linked
+    sets (so a car does not merge with the roadside beside it); a group needs
+    ``min_points`` points.
     Time to contact: with ``s`` the scale of a similarity fitted by RANSAC to its points'
     positions now against ``window`` s ago (the inliers, at least ``min_points``, are the
     object), ``τ = window / ln s`` s (the image of an approaching object
@@ -241,6 +270,10 @@ class FeatureLooms(Layer):
                                doc="time in a risky group at which the risk is full")
         top: float = param(0.3, ge=0, le=1, unit="frame heights",
                            doc="an object's centre above this line (the sky) is no risk")
+        link: float = param(0.0, ge=0, le=10, unit="frame widths/s", choice=True,
+                            doc="moving points within a cell of each other are one group only "
+                                "when their motions over the window differ by less than "
+                                "this (0: by the cells alone) [choice]")
 
     @classmethod
     def initial_state(cls, params, context):
@@ -257,6 +290,7 @@ class FeatureLooms(Layer):
                 max(2.0, float(params.spacing) * w), float(params.inlier_px),
                 float(params.min_speed) * w, float(params.cell) * w, int(params.min_points),
                 float(params.horizon), float(params.max_miss),
-                float(params.min_age) * context.fps, float(params.top))
+                float(params.min_age) * context.fps, float(params.top),
+                float(params.link) * w / context.fps)
 
     kernel = feature_looms_kernel
