@@ -254,6 +254,10 @@ MUTANTS = [
        "info[live, _STREAK] + gap"),
     _m(LOOMS, "the camera's expansion left out of the object's velocity",
        "velocity = residual + scale * (p0 - centre)", "velocity = residual"),
+    _m(LOOMS, "motion-linked groups link neighbours whatever their motion",
+       "    link = near & alike\n", "    link = near\n"),
+    _m(LOOMS, "motion-linked groups spread their labels one step only",
+       "        labels = spread\n", "        return spread\n"),
 ]
 
 #: the tests that cover each file (fast ones: no clip folders, no subprocess runs)

@@ -133,8 +133,10 @@ def readout(data, **params):
 
 def feature_readout(data, **params):
     """feature_looms on cached luminance and cuts: (risk, ttc, miss, bearing_x, bearing_y)
-    per frame, exactly as warning_features.yaml computes them."""
-    p = FeatureLooms.Params(**params)
+    per frame, exactly as warning_features.yaml computes them; ``params`` override the
+    graph's own."""
+    own = loomgraph.load(FEATURES).nodes["looms"].params.model_dump()
+    p = FeatureLooms.Params(**{**own, **params})
     lum = data["luminance"]
     ctx = Context(fps=float(data["fps"]), height=lum.shape[1], width=lum.shape[2])
     state = FeatureLooms.initial_state(p, ctx)
@@ -146,12 +148,14 @@ def feature_readout(data, **params):
     return rows
 
 
-#: ablations of the sparse variant: one change of its layer each, the rest of the grid searched
+#: ablations and variants of the sparse warning: one change of its layer each, the rest of the
+#: grid searched
 FEATURES_ABLATIONS = {
     "warning_features": {},
     "no course test (max_miss 0)": {"max_miss": 0.0},
     "no steadiness (min_age 0)": {"min_age": 0.0},
     "no sky line (top 0)": {"top": 0.0},
+    "groups of neighbours that moved alike (link 0.1)": {"link": 0.1},
 }
 
 

@@ -2,8 +2,7 @@
 # "A sparse feature-track variant").  At the clips' own 240 × 432:
 #   scene_cut   a jump of the frame's block means far above its recent level: a new shot
 #   looms       Shi–Tomasi corners followed by Lucas–Kanade; the camera's similarity fitted
-#               over them by RANSAC; the points moving against it grouped into objects
-#               (neighbours that moved alike over the last 0.25 s);
+#               over them by RANSAC; the points moving against it grouped into objects;
 #               per object τ = window / ln(scale of its points over the window)
 #               and its offset at contact m = |ẋ| τ / width; risk = near · on course · steady
 #   warn        the warning is on while the risk is above a threshold
@@ -24,9 +23,8 @@ nodes:
 
   looms:
     layer: feature_looms
-    params: {top: 0.45, inlier_px: 1.7, link: 0.1}  # top: tuned (leave-one-clip-out);
-                                        # inlier_px, link: chosen on the synthetic tuning
-                                        # half (docs/warning.md)
+    params: {top: 0.45, inlier_px: 1.7} # top: tuned (leave-one-clip-out); inlier_px: chosen on
+                                        # the synthetic tuning half (docs/warning.md)
     inputs:
       luminance: luminance
       cut: scene_cut.cut

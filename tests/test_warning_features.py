@@ -64,7 +64,7 @@ def test_the_cross_validation_benchmark_replays_the_layer_as_the_graph_runs_it(g
     frames, fps, _, _ = _clip("cut_in_day_t1")
     r = graph.run(frames[40:80], fps=fps, probes=["luminance"])
     data = {"luminance": r.probes["luminance"], "scene_cut.cut": r.outputs["cut"], "fps": fps}
-    replayed = feature_readout(data, top=0.45, inlier_px=1.7)
+    replayed = feature_readout(data)
     assert r.outputs["risk"].max() > 0                       # the comparison is not vacuous
     np.testing.assert_array_equal(replayed[:, 0], r.outputs["risk"])
     np.testing.assert_array_equal(replayed[:, 3], r.outputs["bearing_x"])

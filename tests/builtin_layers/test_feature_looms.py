@@ -107,3 +107,28 @@ def test_a_repeated_frame_in_place_of_a_lost_one_keeps_the_points_speeds():
         speed = info[info[:, 0] > 0, 3]                   # px/s, smoothed over 0.1 s
         speeds.append(np.median(speed[speed > 10.0]))     # the disk's (24 px/s); not the still
     assert abs(speeds[1] - speeds[0]) < 0.15 * speeds[0], speeds     # background's noise
+
+
+def test_motion_linked_groups_split_neighbours_that_moved_differently():
+    from loomgraph.layers.feature_looms import _motion_groups
+    # two rows of points side by side, 4 px apart: one moved 10 px right, the other still
+    xy = np.array([[x, y] for y in (0.0, 4.0) for x in np.arange(0.0, 40.0, 4.0)])
+    moved = np.where(xy[:, 1:] == 0.0, [[10.0, 0.0]], [[0.0, 0.0]])
+    labels = _motion_groups(xy, moved, radius=5.0, max_diff=3.0)
+    assert len(set(labels[xy[:, 1] == 0])) == 1 and len(set(labels[xy[:, 1] == 4])) == 1
+    assert labels[0] != labels[-1]
+    # moved alike, they are one group; beyond the radius, each point is its own
+    assert len(set(_motion_groups(xy, np.zeros_like(xy), radius=5.0, max_diff=3.0))) == 1
+    assert len(set(_motion_groups(xy, np.zeros_like(xy), radius=3.0, max_diff=3.0))) == len(xy)
+
+
+def test_motion_linked_groups_still_find_a_looming_disk():
+    step = Stepper(FeatureLooms, size=SIZE, fps=FPS, link=0.1)
+    background, disk = _texture(0), _texture(1)
+    r = 22.0
+    for t in range(24):
+        r *= 1.0 + GROWTH
+        out = [float(o[0]) for o in step(_frame(background, disk, 80.0, 60.0, r),
+                                          np.array([False]))]
+    true_tau = 1.0 / (FPS * math.log(1.0 + GROWTH))
+    assert out[0] > 0.3 and abs(out[1] - true_tau) < 0.3 * true_tau, out
