@@ -16,6 +16,7 @@ is a false alarm.  The timely rule is [contact − 2 s, contact + 5 frames].
 from __future__ import annotations
 
 import argparse
+import functools
 import itertools
 import json
 import math
@@ -131,12 +132,17 @@ def readout(data, **params):
     return rows
 
 
+@functools.lru_cache(maxsize=1)
+def _features_params():
+    """The looms node's parameters as warning_features.yaml sets them."""
+    return loomgraph.load(FEATURES).nodes["looms"].params.model_dump()
+
+
 def feature_readout(data, **params):
     """feature_looms on cached luminance and cuts: (risk, ttc, miss, bearing_x, bearing_y)
     per frame, exactly as warning_features.yaml computes them; ``params`` override the
     graph's own."""
-    own = loomgraph.load(FEATURES).nodes["looms"].params.model_dump()
-    p = FeatureLooms.Params(**{**own, **params})
+    p = FeatureLooms.Params(**{**_features_params(), **params})
     lum = data["luminance"]
     ctx = Context(fps=float(data["fps"]), height=lum.shape[1], width=lum.shape[2])
     state = FeatureLooms.initial_state(p, ctx)

@@ -271,9 +271,10 @@ class FeatureLooms(Layer):
         top: float = param(0.3, ge=0, le=1, unit="frame heights",
                            doc="an object's centre above this line (the sky) is no risk")
         link: float = param(0.0, ge=0, le=10, unit="frame widths/s", choice=True,
-                            doc="moving points within a cell of each other are one group only "
-                                "when their motions over the window differ by less than "
-                                "this (0: by the cells alone) [choice]")
+                            doc="moving points within two cells of each other are one group "
+                                "only when their displacements over the window differ by less "
+                                "than this times the window (0: by the cells alone; the cost "
+                                "grows as the square of the moving points) [choice]")
 
     @classmethod
     def initial_state(cls, params, context):
