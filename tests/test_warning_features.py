@@ -83,8 +83,9 @@ def test_the_cut_in_played_backwards_stays_quiet(graph):
 
 
 @pytest.mark.xfail(strict=True, reason="measured: no warning at 15 fps (1.03 and 1.05 s ahead at "
-                   "30 and 60 fps); on every fourth frame of the 60 fps clip 41 % of the corners "
-                   "pass the tracker's forward-backward check, against 80 % at 60 fps")
+                   "30 and 60 fps); the car's points move 0.01-0.07 frame widths/s against the "
+                   "camera at 15 fps (medians 0.07-0.14 at 60 fps, where the tracking noise "
+                   "adds to each frame's residual), under the 0.05 that makes a point a mover")
 def test_the_braking_car_ahead_is_warned_at_15_fps(graph):
     frames, fps, contact, _ = _clip("approach_day_t1", 15)
     assert 0.5 <= _lead(graph, frames, fps, contact) <= 2.0
