@@ -162,6 +162,7 @@ FEATURES_ABLATIONS = {
     "no steadiness (min_age 0)": {"min_age": 0.0},
     "no sky line (top 0)": {"top": 0.0},
     "groups of neighbours that moved alike (link 0.1)": {"link": 0.1},
+    "streaks that decay instead of restarting (streak decay)": {"streak": "decay"},
 }
 
 

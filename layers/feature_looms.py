@@ -5,6 +5,7 @@ change fitted to its points (not from the thesis)."""
 from __future__ import annotations
 
 import math
+from typing import Literal
 
 import cv2
 import numpy as np
@@ -84,6 +85,14 @@ def _groups(xy, cell, shape):
     return labels[gy, gx]
 
 
+def _next_streak(streak, risky, gap, decay):
+    """The points' streaks after a frame ``gap`` intervals on: up by ``gap`` where the point
+    is in a risky group; elsewhere back to 0, or (``decay``) down by ``gap`` to no less than
+    0, so that one frame's regrouping does not undo a steady object's streak."""
+    rest = np.maximum(streak - gap, 0.0) if decay else np.zeros_like(streak)
+    return np.where(risky, streak + gap, rest)
+
+
 def _motion_groups(xy, moved, radius, max_diff):
     """Connected groups of points, two points linked when they lie within ``radius`` px of
     each other and their motions ``moved`` differ by less than ``max_diff``: a label per
@@ -116,7 +125,7 @@ def _log_scale(now, then, inlier_px):
 def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                          hist, info, last, stamps, memory,
                          fps, window, spacing, inlier_px, min_speed, cell, min_points,
-                         horizon, max_miss, min_age, top, link):
+                         horizon, max_miss, min_age, top, link, decay):
     h, w = luminance.shape
     current = np.clip(luminance, 0, 255).astype(np.uint8)
     risk[0], ttc[0], miss[0], bearing_x[0], bearing_y[0] = 0.0, math.inf, math.inf, -1.0, -1.0
@@ -197,7 +206,7 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                         if min_age > 0 else 1.0
                     if r * steady > best[0]:
                         best = (r * steady, tau, m, (c[0] + 0.5) / w, (c[1] + 0.5) / h)
-            info[live, _STREAK] = np.where(streak > 0, info[live, _STREAK] + gap, 0.0)
+            info[live, _STREAK] = _next_streak(info[live, _STREAK], streak > 0, gap, decay)
             risk[0], ttc[0], miss[0], bearing_x[0], bearing_y[0] = best
     _hold(memory, risk, ttc, miss, bearing_x, bearing_y)
     _replenish(current, hist, info, spacing)
@@ -228,7 +237,8 @@ class FeatureLooms(Layer):
     gives the lateral offset at contact in its own widths ``m = |ẋ| τ / width`` (from
     ``X_c = X + Ẋ τ`` and ``width = f W / Z``).  Risk ``= (1 − τ / horizon)+ · (1 − (m /
     max_miss)²)+ · [ȳ ≥ top · height] · min(1, streak / min_age)``, the streak being the
-    median count of frames its points have been in a risky group.  Outputs: the largest
+    median count of frames its points have been in a risky group (with ``streak: decay``, a
+    point outside one loses a frame of it per frame instead of restarting).  Outputs: the largest
     risk, its ``ttc``, ``miss`` and centre ``bearing_x, bearing_y`` (fractions of the frame;
     −1 with no risk).  A repeated frame holds, and the motion after it spans the frame
     intervals since the last new frame: speeds are per second, the window's span (``τ``'s
@@ -276,6 +286,12 @@ class FeatureLooms(Layer):
                                 "than this times the window (0: by the cells alone; the cost "
                                 "grows as the square of the moving points) [choice]")
 
+        streak: Literal["restart", "decay"] = param(
+            "restart", choice=True,
+            doc="a point's streak outside a risky group: it restarts from 0 (restart), or it "
+                "runs down by the frame intervals it spends outside one (decay), so that "
+                "one frame's regrouping does not undo the steadiness [choice]")
+
     @classmethod
     def initial_state(cls, params, context):
         frames = max(1, int(round(params.window * context.fps)))
@@ -292,6 +308,6 @@ class FeatureLooms(Layer):
                 float(params.min_speed) * w, float(params.cell) * w, int(params.min_points),
                 float(params.horizon), float(params.max_miss),
                 float(params.min_age) * context.fps, float(params.top),
-                float(params.link) * w / context.fps)
+                float(params.link) * w / context.fps, params.streak == "decay")
 
     kernel = feature_looms_kernel
