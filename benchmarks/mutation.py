@@ -235,7 +235,7 @@ MUTANTS = [
        "    if True:\n"),
     # ---------------------------------------------------------------- feature_looms.py
     _m(LOOMS, "τ over the window's frames, not its seconds",
-       "tau = (stamps[-1] - stamps[-1 - window]) / (fps * ls)", "tau = window / (fps * ls)"),
+       "tau = span / (fps * ls)", "tau = window / (fps * ls)"),
     _m(LOOMS, "the speed after a repeat not divided by the intervals it spans",
        "speed = np.hypot(*residual.T) * fps / gap", "speed = np.hypot(*residual.T) * fps"),
     _m(LOOMS, "a repeated frame gives no risk",

@@ -172,11 +172,11 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
             streak = np.zeros(live.size)
             if moving.sum() >= min_points:
                 idx = np.flatnonzero(moving)
+                span = stamps[-1] - stamps[-1 - window]   # the window, in frame intervals
                 if link > 0.0:
                     rows = live[idx]
                     # each point's displacement over the window: two neighbours are one
                     # object only when they moved alike (a car beside a roadside wall)
-                    span = stamps[-1] - stamps[-1 - window]
                     labels = _motion_groups(p1[idx], hist[rows, -1] - hist[rows, -1 - window],
                                             2.0 * cell, link * span)
                 else:
@@ -192,7 +192,7 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                         continue
                     ls, keep = found
                     mine, rows = mine[keep], rows[keep]
-                    tau = (stamps[-1] - stamps[-1 - window]) / (fps * ls)
+                    tau = span / (fps * ls)
                     lo, hi = p1[mine].min(axis=0), p1[mine].max(axis=0)
                     width = max(hi[0] - lo[0], 0.05 * w)
                     c = p1[mine].mean(axis=0)

@@ -123,18 +123,20 @@ def test_the_readme_example_of_a_state_record_works():
     assert np.isfinite(result.probes["t.ratio"]).all()
 
 
-def test_a_plain_python_kernel_gets_the_fast_view_and_a_numba_kernel_its_record():
-    from loomgraph.model.state import RecordView, python_record, record_view
+def _spy(name):
+    """The plain-Python tally layer, named ``name``, keeping every state record it is given."""
     seen = []
 
     def spy(x, mean, frames, bright, memory):
         seen.append(memory)
         _tally_python(x, mean, frames, bright, memory)
 
-    class Spy(_Tally):
-        name = "tally_spy"
-        kernel = spy
+    return type("Spy", (_Tally,), {"name": name, "kernel": spy}), seen
 
+
+def test_a_plain_python_kernel_gets_the_fast_view_and_a_numba_kernel_its_record():
+    from loomgraph.model.state import RecordView, python_record, record_view
+    Spy, seen = _spy("tally_spy")
     _graph(Spy).run(_frames()[:3], mode="interpreted")
     assert all(isinstance(m, RecordView) for m in seen)
     assert type(seen[-1].frames) is np.int64 and seen[-1].frames == 3
@@ -151,16 +153,7 @@ def test_the_testing_helper_hands_a_plain_kernel_its_record_as_the_executor_does
     from loomgraph.model.layer import Context
     from loomgraph.model.state import RecordView
     from loomgraph.testing import call_kernel
-    seen = []
-
-    def spy(x, mean, frames, bright, memory):
-        seen.append(memory)
-        _tally_python(x, mean, frames, bright, memory)
-
-    class Spy(_Tally):
-        name = "tally_spy_helper"
-        kernel = spy
-
+    Spy, seen = _spy("tally_spy_helper")
     ctx = Context(fps=30.0, height=4, width=5)
     params = Spy.Params()
     state = Spy.initial_state(params, ctx)
