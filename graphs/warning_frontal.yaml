@@ -25,14 +25,15 @@ nodes:
 
   looms:
     layer: frontal_looms
-    params: {top: 0.45, inlier_px: 1.7}
+    params: {top: 0.45, inlier_px: 1.7, large_patch: 0.2}  # large_patch: chosen on the
+                                                          # synthetic tuning half
     inputs:
       luminance: luminance
       cut: scene_cut.cut
 
   warn:
     layer: spiking
-    params: {threshold: 0.3}
+    params: {threshold: 0.4}             # chosen on the synthetic tuning half
     inputs:
       nmp: looms.risk
 

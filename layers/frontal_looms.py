@@ -37,18 +37,23 @@ def _patch_motion(then, now, inlier_px):
     return grow, shear / grow, inl[:, 0] == 1
 
 
-def _patches(h, w, size, top):
-    """The corners ``(x0, y0)`` of square patches of ``size`` px at half-patch steps over
-    the frame below the sky line ``top · h``."""
-    step = max(1.0, 0.5 * size)
-    ys = np.arange(top * h, max(top * h, h - size) + 1e-9, step)
-    xs = np.arange(0.0, max(0.0, w - size) + 1e-9, step)
-    return [(x, y) for y in ys for x in xs]
+def _patches(h, w, sizes, top):
+    """The squares ``(x0, y0, side)`` of each side in ``sizes`` (px, 0: none) at half-side
+    steps over the frame below the sky line ``top · h``."""
+    found = []
+    for size in sizes:
+        if size <= 0.0:
+            continue
+        step = max(1.0, 0.5 * size)
+        ys = np.arange(top * h, max(top * h, h - size) + 1e-9, step)
+        xs = np.arange(0.0, max(0.0, w - size) + 1e-9, step)
+        found += [(x, y, size) for y in ys for x in xs]
+    return found
 
 
 def frontal_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                          hist, info, last, stamps, memory,
-                         fps, window, spacing, inlier_px, patch, min_points, max_shear,
+                         fps, window, spacing, inlier_px, patch, large_patch, min_points, max_shear,
                          horizon, max_miss, min_age, top, decay):
     h, w = luminance.shape
     current = np.clip(luminance, 0, 255).astype(np.uint8)
@@ -88,9 +93,10 @@ def frontal_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
             span = stamps[-1] - stamps[-1 - window]   # the window, in frame intervals
             best = (0.0, math.inf, math.inf, -1.0, -1.0)
             streak = np.zeros(live.size, bool)
-            for x0, y0 in _patches(h, w, patch, top) if ripe.size >= min_points else ():
-                inside = (now[:, 0] >= x0) & (now[:, 0] < x0 + patch) & \
-                    (now[:, 1] >= y0) & (now[:, 1] < y0 + patch)
+            squares = _patches(h, w, (patch, large_patch), top) if ripe.size >= min_points else ()
+            for x0, y0, side in squares:
+                inside = (now[:, 0] >= x0) & (now[:, 0] < x0 + side) & \
+                    (now[:, 1] >= y0) & (now[:, 1] < y0 + side)
                 if inside.sum() < min_points:
                     continue
                 found = _patch_motion(then[inside], now[inside], 2.0 * inlier_px)
@@ -166,6 +172,9 @@ class FrontalLooms(Layer):
                                      "patch's: twice it)")
         patch: float = param(0.12, gt=0, le=1, unit="frame widths", choice=True,
                              doc="side of the square patches scanned for expansion [choice]")
+        large_patch: float = param(0.0, ge=0, le=1, unit="frame widths", choice=True,
+                                   doc="the side of a second set of patches scanned as well, "
+                                       "for objects larger than ``patch`` (0: none) [choice]")
         min_points: int = param(6, ge=3, le=1000, choice=True,
                                 doc="inlier points a patch needs [choice]")
         max_shear: float = param(0.3, ge=0, le=10, choice=True,
@@ -197,7 +206,8 @@ class FrontalLooms(Layer):
         w = context.width
         return (float(context.fps), max(1, int(round(params.window * context.fps))),
                 max(2.0, float(params.spacing) * w), float(params.inlier_px),
-                float(params.patch) * w, int(params.min_points), float(params.max_shear),
+                float(params.patch) * w, float(params.large_patch) * w,
+                int(params.min_points), float(params.max_shear),
                 float(params.horizon), float(params.max_miss),
                 float(params.min_age) * context.fps, float(params.top),
                 params.streak == "decay")

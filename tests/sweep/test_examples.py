@@ -41,3 +41,12 @@ def test_warning_features_cv():
     keys = {k for p in sweep.points for k in p.values}
     assert keys == {"looms.inlier_px", "warn.threshold"} and len(sweep.points) == 4
     assert len(sweep.datasets["clips"]) == 12
+
+
+@pytest.mark.skipif(not CRASH.is_dir(), reason="needs ../shared/data/crash")
+def test_warning_frontal_cv():
+    sweep = load_sweep(EXAMPLES / "warning_frontal_cv.yaml")
+    assert set(sweep.models) == {"warning_frontal"}
+    keys = {k for p in sweep.points for k in p.values}
+    assert keys == {"warn.threshold"} and len(sweep.points) == 4
+    assert len(sweep.datasets["clips"]) == 12

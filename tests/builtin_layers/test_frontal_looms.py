@@ -1,0 +1,68 @@
+import math
+
+import numpy as np
+
+from loomgraph.layers.frontal_looms import FrontalLooms, _patch_motion
+
+from ._stepper import Stepper
+from .test_feature_looms import FPS, GROWTH, SIZE, _frame, _texture
+
+
+def _run(growth, shift, frames=24, cut_at=None):
+    """Steps frontal_looms on the textured disk of the feature_looms tests (a still
+    background); returns risk, ttc, miss, bearing_x, bearing_y per frame."""
+    step = Stepper(FrontalLooms, size=SIZE, fps=FPS, top=0.0)
+    background, disk = _texture(0), _texture(1)
+    cx, cy, r = 80.0, 60.0, 22.0
+    rows = []
+    for t in range(frames):
+        r *= 1.0 + growth
+        cx += shift
+        outs = step(_frame(background, disk, cx, cy, r), np.array([t == cut_at]))
+        rows.append([float(o[0]) for o in outs])
+    return np.array(rows), (cx, cy)
+
+
+def test_a_looming_textured_disk_is_a_risk_with_its_time_to_contact_and_bearing():
+    out, (cx, cy) = _run(GROWTH, 0.0)
+    # a patch near the disk's centre holds its bearing; as the disk grows its texture
+    # coarsens and fewer corners are left there, so the peak is mid-run
+    assert np.all(out[11:19, 0] > 0.3)
+    peak = int(np.argmax(out[:, 0]))
+    risk, ttc, miss, bx, by = out[peak]
+    true_tau = 1.0 / (FPS * math.log(1.0 + GROWTH))          # 1.13 s
+    assert abs(ttc - true_tau) < 0.3 * true_tau
+    assert miss < 0.5
+    # it points at the disk (a patch on it, not necessarily its centre)
+    radius = 22.0 * (1.0 + GROWTH) ** (peak + 1)
+    assert math.hypot(bx * SIZE[1] - cx, by * SIZE[0] - cy) < radius
+
+
+def test_a_disk_sliding_sideways_at_constant_size_is_no_risk():
+    out, _ = _run(0.0, 1.5)
+    assert out[:, 0].max() == 0.0
+    assert np.all(out[:, 3] == -1.0)
+
+
+def test_a_scene_cut_restarts_the_points():
+    out, _ = _run(GROWTH, 0.0, frames=20, cut_at=14)
+    assert out[14:, 0].max() == 0.0
+    assert _run(GROWTH, 0.0, frames=20)[0][14:, 0].max() > 0.0
+
+
+def test_uniform_expansion_is_frontal_and_the_roads_stretch_is_not():
+    rng = np.random.default_rng(0)
+    then = rng.uniform(-20, 20, (30, 2)).astype(np.float32)
+
+    def motion(a):
+        return _patch_motion(then, (then @ np.asarray(a).T).astype(np.float32) + 5.0, 1.0)
+
+    grow, shear, inliers = motion([[1.1, 0.0], [0.0, 1.1]])
+    assert abs(grow - math.log(1.1)) < 1e-3 and shear < 0.01 and inliers.all()
+    # the road ahead: its image stretches twice as fast down the frame as across it
+    grow, shear, _ = motion([[1.05, 0.0], [0.0, 1.1]])
+    assert abs(grow - 0.5 * math.log(1.05 * 1.1)) < 1e-3
+    assert 0.3 < shear < 0.4
+    # a shear of the same size counts the same as a stretch
+    assert abs(motion([[1.075, 0.025], [0.025, 1.075]])[1] - 0.025 / grow) < 0.02
+    assert motion([[0.95, 0.0], [0.0, 0.95]]) is None        # shrinking: no approach
