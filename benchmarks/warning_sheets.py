@@ -7,6 +7,7 @@ risk, or its NMP) with the spiking threshold, the contact frame and the lead win
     python -m loomgraph.benchmarks.warning_sheets --out docs/img/warning/
                                                   [--graph warning] [--clips DIR]
                                                   [--only c01 c29 ...]
+                                                  [--set NODE.PARAM=VALUE ...]
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import numpy as np
 
 import loomgraph
 from loomgraph.thesis.crash import load_clips
+from loomgraph.io.inputs import parse_sets
 from loomgraph.io.media import open_source
 
 
@@ -83,8 +85,13 @@ def main(argv=None):
     ap.add_argument("--graph", default="warning")
     ap.add_argument("--clips", default=None)
     ap.add_argument("--only", nargs="*", help="these clips only (names)")
+    ap.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                    help="override a parameter (repeatable), e.g. warn.threshold=0.2")
     args = ap.parse_args(argv)
     graph = loomgraph.load(args.graph)
+    overrides = parse_sets(args.set)
+    if overrides:
+        graph = graph.with_params(overrides)
     spiking = [n for n in graph.nodes.values() if n.layer.name == "spiking"]
     threshold = float(spiking[0].params.threshold)
     out = Path(args.out)

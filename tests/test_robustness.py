@@ -29,8 +29,8 @@ from loomgraph.stimuli.drive import DriveParams, contact_frame
 
 from .conftest import GRAPHS as GRAPH_DIR
 
-#: the graphs every check runs on: the real-video detector and the two collision warnings
-GRAPHS = ["collision", "warning", "warning_features"]
+#: the graphs every check runs on: the real-video detector and the three collision warnings
+GRAPHS = ["collision", "warning", "warning_features", "warning_frontal"]
 #: the dim-light and noise checks also run collision.yaml behind the thesis' dark adaptation
 LIGHT_GRAPHS = GRAPHS + ["collision_dark_adapted"]
 
@@ -53,27 +53,38 @@ CASES = {
 #: contact (the last frame, 1 s of motion later), so an alarm in the first 1.2 s is premature
 DISK_LEAD_S = 2.2
 
-#: the sparse warning's two blind spots, measured on every check that uses them
+#: the sparse warnings' two blind spots, measured on every check that uses them
 FEATURES_DISK = ("measured: warning_features never alarms on a plain disk on a white ground, "
                  "as it is or transformed: a median of 5 corners are tracked on it (at most "
                  "32), and its risk stays 0")
 FEATURES_APPROACH = ("measured: warning_features never alarms on the synthetic approach (a "
                      "braking car on the road), as it is or transformed: 257 corners are "
                      "tracked (median), and its risk stays 0")
+FRONTAL_DISK = ("measured: warning_frontal never alarms on a plain disk on a white ground, as "
+                "it is or transformed: at most 10 corners (median 0) live for its 0.25 s "
+                "window, and no patch is fitted")
+FRONTAL_APPROACH = ("measured: warning_frontal never alarms on the synthetic approach (a "
+                    "braking car on the road, rendered without supersampling), as it is or "
+                    "transformed: a median of 44 corners live for its 0.25 s window, a median "
+                    "of 2 patches are fitted a frame, and they deform as the road does; the "
+                    "scene cut also fires on 4 of the last 10 frames")
+#: the checks on the disk loom and on the approach that the sparse warnings fail
+DISK_CHECKS = [("base", "loom"), ("base", "loom_off_centre"), ("fps", "loom"),
+               ("rate", "loom-half_rate"), ("rate", "loom-double_rate"),
+               ("mirror", "loom_off_centre"), ("dim", "loom"), ("noise", "loom"),
+               ("frame", "loom_off_centre-crop"), ("frame", "loom_off_centre-zoom"),
+               ("frames", "loom-repeat_frames"), ("frames", "loom-drop_frames")]
+APPROACH_CHECKS = [("base", "approach"), ("fps", "approach"), ("rate", "approach-half_rate"),
+                   ("mirror", "approach"), ("dim", "approach"), ("noise", "approach"),
+                   ("frame", "approach-crop"), ("frame", "approach-zoom"),
+                   ("frames", "approach-repeat_frames"), ("frames", "approach-drop_frames")]
 
 #: (graph, test, case) -> what was measured where the graph fails the check today
 XFAIL = {
-    **{("warning_features", test, case): FEATURES_DISK for test, case in [
-        ("base", "loom"), ("base", "loom_off_centre"), ("fps", "loom"),
-        ("rate", "loom-half_rate"), ("rate", "loom-double_rate"),
-        ("mirror", "loom_off_centre"), ("dim", "loom"), ("noise", "loom"),
-        ("frame", "loom_off_centre-crop"), ("frame", "loom_off_centre-zoom"),
-        ("frames", "loom-repeat_frames"), ("frames", "loom-drop_frames")]},
-    **{("warning_features", test, case): FEATURES_APPROACH for test, case in [
-        ("base", "approach"), ("fps", "approach"), ("rate", "approach-half_rate"),
-        ("mirror", "approach"), ("dim", "approach"), ("noise", "approach"),
-        ("frame", "approach-crop"), ("frame", "approach-zoom"),
-        ("frames", "approach-repeat_frames"), ("frames", "approach-drop_frames")]},
+    **{("warning_features", *check): FEATURES_DISK for check in DISK_CHECKS},
+    **{("warning_features", *check): FEATURES_APPROACH for check in APPROACH_CHECKS},
+    **{("warning_frontal", *check): FRONTAL_DISK for check in DISK_CHECKS},
+    **{("warning_frontal", *check): FRONTAL_APPROACH for check in APPROACH_CHECKS},
     ("warning", "base", "approach"):
         "measured: no alarm on the synthetic approach (a braking car on the road): FN",
     ("warning", "fps", "approach"):
@@ -421,6 +432,8 @@ REAL_XFAIL = {
                                   "has no verdict to keep",
     ("warning_features", "c13", "mirror"): "measured: no alarm on c13 as it is (FN), so the "
                                            "check has no verdict to keep",
+    ("warning_frontal", "c13", "mirror"): "measured: no alarm on c13 as it is (FN), so the "
+                                          "check has no verdict to keep",
     ("collision", "c13", "mirror"): "measured: no alarm on the mirrored clip (TP as it is, "
                                     "first alarm at frame 117, contact 118)",
 }
