@@ -6,7 +6,7 @@ Each mutant is one single-line change of the kind a slip makes — an operator s
 off-by-one, a boolean flipped, a constant changed, a sign — to the scoring code in
 loomgraph/thesis/ (crash.py, evaluation.py, anticipation.py), the collision layers (ego_motion,
 looming_cue, adaptation, looming_membrane and the excitation it shares with excitation_centre)
-or the sparse warning's feature_looms.
+or the sparse warnings' feature_looms and frontal_looms.
 For each, the tests that cover the file run against a copy of the repository in a temporary
 folder with the mutant in it; the mutant is
 *killed* when they fail (or time out).  The repository itself is never edited.  The run
@@ -53,6 +53,7 @@ EGO, CUE, ADAPT, MEMBRANE = ("layers/ego_motion.py", "layers/looming_cue.py",
                              "layers/adaptation.py", "layers/looming_membrane.py")
 EXCITATION = "layers/_excitation.py"
 LOOMS = "layers/feature_looms.py"
+FRONTAL = "layers/frontal_looms.py"
 
 MUTANTS = [
     # ---------------------------------------------------------------- crash.py
@@ -259,6 +260,24 @@ MUTANTS = [
        "    link = near & alike\n", "    link = near\n"),
     _m(LOOMS, "motion-linked groups spread their labels one step only",
        "        labels = spread\n", "        return spread\n"),
+    # ---------------------------------------------------------------- frontal_looms.py
+    _m(FRONTAL, "the expansion taken as ln det A, not half of it",
+       "grow = 0.5 * math.log(det)", "grow = math.log(det)"),
+    _m(FRONTAL, "the deformation test left out",
+       "if found is None or found[1] > max_shear or found[2].sum() < min_points:",
+       "if found is None or found[2].sum() < min_points:"),
+    _m(FRONTAL, "the deformation's shear term left out",
+       "shear = math.hypot(0.5 * (a[0, 0] - a[1, 1]), 0.5 * (a[0, 1] + a[1, 0]))",
+       "shear = abs(0.5 * (a[0, 0] - a[1, 1]))"),
+    _m(FRONTAL, "a shrinking patch is a risk", "    if det <= 1.0:\n        return None\n",
+       "    if det <= 0.0:\n        return None\n"),
+    _m(FRONTAL, "a cut does not restart the points", "if cut[0] or memory.started == 0.0:",
+       "if memory.started == 0.0:"),
+    _m(FRONTAL, "a drift to one side counts as on course",
+       "m = abs(float(np.median(velocity[mine, 0]))) * tau / width",
+       "m = float(np.median(velocity[mine, 0])) * tau / width"),
+    _m(FRONTAL, "the larger patches not scanned",
+       "_patches(h, w, (patch, large_patch), top)", "_patches(h, w, (patch, 0.0), top)"),
 ]
 
 #: the tests that cover each file (fast ones: no clip folders, no subprocess runs)
@@ -273,6 +292,7 @@ TESTS = {
     EXCITATION: ["tests/builtin_layers/test_looming_membrane.py",
                  "tests/builtin_layers/test_excitation_centre.py"],
     LOOMS: ["tests/builtin_layers/test_feature_looms.py", "tests/test_warning_features.py"],
+    FRONTAL: ["tests/builtin_layers/test_frontal_looms.py", "tests/test_warning_frontal.py"],
 }
 #: left out: the end-to-end runs (a subprocess per clip folder; minutes per mutant)
 DESELECT = "not end_to_end and not prints_per_clip and not can_choose_by_recall"

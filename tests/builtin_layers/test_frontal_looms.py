@@ -1,5 +1,6 @@
 import math
 
+import cv2
 import numpy as np
 
 from loomgraph.layers.frontal_looms import FrontalLooms, _patch_motion
@@ -66,3 +67,37 @@ def test_uniform_expansion_is_frontal_and_the_roads_stretch_is_not():
     # a shear of the same size counts the same as a stretch
     assert abs(motion([[1.075, 0.025], [0.025, 1.075]])[1] - 0.025 / grow) < 0.02
     assert motion([[0.95, 0.0], [0.0, 0.95]]) is None        # shrinking: no approach
+
+
+def test_a_surface_stretching_like_the_road_is_no_risk():
+    # texture that stretches down the frame twice as fast as across it (the road ahead):
+    # it expands, with a time to contact within the horizon, but deforms.  Ten points a
+    # patch: with the default six, the deformation of these 19-px patches is measured to
+    # about ±0.2 of the expansion, and a few of the dozens fitted pass (risk up to 0.35)
+    step = Stepper(FrontalLooms, size=SIZE, fps=FPS, top=0.0, min_points=10)
+    texture = _texture(0)
+    ys, xs = np.mgrid[0:SIZE[0], 0:SIZE[1]].astype(np.float32)
+    cx, cy = SIZE[1] / 2, SIZE[0] / 2
+    stretched = []
+    for t in range(24):
+        sx, sy = 1.015 ** t, 1.03 ** t
+        lum = cv2.remap(texture, (xs - cx) / sx + 128.0, (ys - cy) / sy + 128.0,
+                        cv2.INTER_LINEAR)
+        stretched.append(float(step(lum)[0][0]))
+    assert max(stretched) < 0.1                # far below any threshold in use (0.2-0.5)
+    # the same texture expanding uniformly at the mean of the two rates is a risk
+    step = Stepper(FrontalLooms, size=SIZE, fps=FPS, top=0.0, min_points=10)
+    uniform = []
+    for t in range(24):
+        s = (1.015 * 1.03) ** (0.5 * t)
+        lum = cv2.remap(texture, (xs - cx) / s + 128.0, (ys - cy) / s + 128.0, cv2.INTER_LINEAR)
+        uniform.append(float(step(lum)[0][0]))
+    assert max(uniform) > 0.25
+
+
+def test_the_offset_at_contact_is_a_distance_whichever_way_the_object_drifts():
+    for shift in (-0.4, 0.4):
+        out, _ = _run(GROWTH, shift)
+        risky = out[out[:, 0] > 0]
+        assert len(risky) and np.all(risky[:, 2] >= 0.0), (shift, risky[:, 2])
+        assert risky[:, 2].max() > 0.05                     # the drift is seen
