@@ -50,3 +50,11 @@ def test_warning_frontal_cv():
     keys = {k for p in sweep.points for k in p.values}
     assert keys == {"warn.threshold"} and len(sweep.points) == 4
     assert len(sweep.datasets["clips"]) == 12
+
+
+@pytest.mark.skipif(not CRASH.is_dir(), reason="needs ../shared/data/crash")
+def test_warning_frontal_ablations():
+    sweep = load_sweep(EXAMPLES / "warning_frontal_ablations.yaml")
+    assert set(sweep.models) == {"warning_frontal", "no_deformation_test", "one_patch_size",
+                                 "no_course_test", "no_steadiness", "restarting_streak"}
+    assert len(sweep.points) == 4 and len(sweep.tasks) == 6 * 4 * 12
