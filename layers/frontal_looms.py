@@ -53,8 +53,8 @@ def _patches(h, w, sizes, top):
 
 def frontal_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                          hist, info, last, stamps, memory,
-                         fps, window, spacing, inlier_px, patch, large_patch, min_points, max_shear,
-                         horizon, max_miss, min_age, top, decay):
+                         fps, window, spacing, inlier_px, patch, large_patch, min_points,
+                         max_shear, horizon, max_miss, min_age, top, decay):
     h, w = luminance.shape
     current = np.clip(luminance, 0, 255).astype(np.uint8)
     risk[0], ttc[0], miss[0], bearing_x[0], bearing_y[0] = 0.0, math.inf, math.inf, -1.0, -1.0
@@ -131,18 +131,19 @@ class FrontalLooms(Layer):
     uniformly, where the road beside it stretches.
 
     Points: the corner tracks of ``feature_looms`` (Shi–Tomasi corners, Lucas–Kanade,
-    forward–backward checked).  Patches: squares of ``patch`` frame widths at half-patch
-    steps below the sky line ``top · height``.  In each, an affine motion ``p = A q + t``
-    from the positions ``window`` s ago ``q`` to now ``p`` is fitted by RANSAC (OpenCV's
-    estimateAffine2D, inliers within ``2 · inlier_px`` px, at least ``min_points`` of them).
-    Its expansion ``ln s = ½ ln det A`` gives ``τ = window / ln s`` (the image of an
-    approaching surface grows as 1/Z).  Its deformation, the trace-free symmetric part of
+    forward–backward checked).  Patches: squares of ``patch`` frame widths, and of
+    ``large_patch`` if set, at half-side steps below the sky line ``top · height``.  In
+    each, an affine motion ``p = A q + t`` from the positions ``window`` s ago ``q`` to now
+    ``p`` is fitted by RANSAC (OpenCV's estimateAffine2D, inliers within ``2 · inlier_px``
+    px, at least ``min_points`` of them).  Its expansion ``ln s = ½ ln det A`` gives
+    ``τ = window / ln s`` (the image of an approaching surface grows as 1/Z).  Its deformation, the trace-free symmetric part of
     ``A``, ``√(((a₁₁ − a₂₂)/2)² + ((a₁₂ + a₂₁)/2)²)``, is 0 for a surface facing the camera
     and about half of ``ln s`` for the road ahead, whose image grows twice as fast down the
     frame as across it (a ground point at image height y moves as ``ẏ ∝ y²``, ``ẋ ∝ x y``);
     a patch deforming by more than ``max_shear`` of its expansion is no object.  Course and
     risk as in ``feature_looms``: ``m = |ẋ| τ / width`` with ``ẋ`` the inliers' median image
-    velocity with the camera's fitted rotation removed, risk ``= (1 − τ / horizon)+ ·
+    velocity with the camera's fitted rotation removed and ``width`` their extent across
+    the frame (at least 5 % of it), risk ``= (1 − τ / horizon)+ ·
     (1 − (m / max_miss)²)+ · min(1, streak / min_age)``, the streak being the median count
     of frames the patch's points have been in a risky patch.  Outputs: the largest risk, its
     ``ttc``, ``miss`` and centre ``bearing_x, bearing_y`` (fractions of the frame; −1 with no
@@ -156,7 +157,7 @@ class FrontalLooms(Layer):
               "cut": Port("flag", "true on a scene cut (every point restarts)", optional=True)}
     outputs = {"risk": Port("scalar", "collision risk of the most threatening patch, 0..1"),
                "ttc": Port("scalar", "its time to contact τ, s (+inf: none)"),
-               "miss": Port("scalar", "its lateral offset at contact, patch widths"),
+               "miss": Port("scalar", "its lateral offset at contact, in its inliers' widths"),
                "bearing_x": Port("scalar", "its centre, fraction of the frame width (−1: none)"),
                "bearing_y": Port("scalar", "its centre, fraction of the frame height (−1: none)")}
     state = ("hist", "info", "last", "stamps", "memory")
