@@ -6,7 +6,7 @@ Each mutant is one single-line change of the kind a slip makes — an operator s
 off-by-one, a boolean flipped, a constant changed, a sign — to the scoring code in
 loomgraph/thesis/ (crash.py, evaluation.py, anticipation.py), the collision layers (ego_motion,
 looming_cue, adaptation, looming_membrane and the excitation it shares with excitation_centre)
-or the sparse warnings' feature_looms and frontal_looms.
+or the sparse warnings' feature_looms, frontal_looms and the corner tracks they share.
 For each, the tests that cover the file run against a copy of the repository in a temporary
 folder with the mutant in it; the mutant is
 *killed* when they fail (or time out).  The repository itself is never edited.  The run
@@ -54,6 +54,7 @@ EGO, CUE, ADAPT, MEMBRANE = ("layers/ego_motion.py", "layers/looming_cue.py",
 EXCITATION = "layers/_excitation.py"
 LOOMS = "layers/feature_looms.py"
 FRONTAL = "layers/frontal_looms.py"
+TRACKS = "layers/_corner_tracks.py"
 
 MUTANTS = [
     # ---------------------------------------------------------------- crash.py
@@ -250,9 +251,9 @@ MUTANTS = [
        "if found is None or"),
     _m(LOOMS, "a cut does not restart the points", "if cut[0] or memory.started == 0.0:",
        "if memory.started == 0.0:"),
-    _m(LOOMS, "the streak never resets",
+    _m(TRACKS, "the streak never resets",
        "    return np.where(risky, streak + gap, rest)", "    return streak + gap"),
-    _m(LOOMS, "a decaying streak holds instead",
+    _m(TRACKS, "a decaying streak holds instead",
        "rest = np.maximum(streak - gap, 0.0) if decay", "rest = streak if decay"),
     _m(LOOMS, "the camera's expansion left out of the object's velocity",
        "velocity = residual + scale * (p0 - centre)", "velocity = residual"),
@@ -293,6 +294,8 @@ TESTS = {
                  "tests/builtin_layers/test_excitation_centre.py"],
     LOOMS: ["tests/builtin_layers/test_feature_looms.py", "tests/test_warning_features.py"],
     FRONTAL: ["tests/builtin_layers/test_frontal_looms.py", "tests/test_warning_frontal.py"],
+    TRACKS: ["tests/builtin_layers/test_feature_looms.py",
+             "tests/builtin_layers/test_frontal_looms.py"],
 }
 #: left out: the end-to-end runs (a subprocess per clip folder; minutes per mutant)
 DESELECT = "not end_to_end and not prints_per_clip and not can_choose_by_recall"

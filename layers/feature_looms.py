@@ -10,67 +10,9 @@ from typing import Literal
 import cv2
 import numpy as np
 
-from loomgraph import Layer, LayerParams, Port, param, state_record
+from loomgraph import Layer, LayerParams, Port, param
 from ._collision_course import approach_risk
-
-# the columns of the point table (one row per tracked corner)
-_ALIVE, _AGE, _STREAK, _SPEED = range(4)
-# the numbers kept from frame to frame
-MEMORY = state_record(started=np.float64,   # 1 once a frame of this scene was seen, else 0
-                      gap=np.float64,       # frame intervals since the last new frame
-                      # the outputs of the last new frame, held over a repeated one
-                      risk=np.float64, ttc=np.float64, miss=np.float64,
-                      bearing_x=np.float64, bearing_y=np.float64)
-
-
-def _track(last, current, hist, info):
-    """Follows the live points from ``last`` to ``current`` by pyramidal Lucas–Kanade
-    (OpenCV), forward–backward checked (a point must come back within 0.5 px); lost points
-    die.  Shifts each point's position history by one frame."""
-    live = np.flatnonzero(info[:, _ALIVE] > 0)
-    hist[:, :-1] = hist[:, 1:]
-    if live.size == 0:
-        return live
-    p0 = hist[live, -2].astype(np.float32).reshape(-1, 1, 2)
-    p1, ok, _ = cv2.calcOpticalFlowPyrLK(last, current, p0, None, winSize=(15, 15), maxLevel=3)
-    back, ok2, _ = cv2.calcOpticalFlowPyrLK(current, last, p1, None, winSize=(15, 15),
-                                           maxLevel=3)
-    h, w = current.shape
-    q = p1[:, 0]
-    good = (ok[:, 0] == 1) & (ok2[:, 0] == 1) & \
-        (np.linalg.norm((back - p0)[:, 0], axis=1) < 0.5) & \
-        (q[:, 0] >= 0) & (q[:, 0] < w) & (q[:, 1] >= 0) & (q[:, 1] < h)
-    hist[live, -1] = q
-    info[live[~good]] = 0.0
-    info[live[good], _AGE] += 1.0
-    return live[good]
-
-
-def _replenish(current, hist, info, spacing):
-    """New Shi–Tomasi corners (OpenCV) in the free rows of the point table, at least
-    ``spacing`` px from the live points."""
-    free = np.flatnonzero(info[:, _ALIVE] == 0)
-    if free.size < max(8, len(info) // 8):
-        return
-    mask = np.full(current.shape, 255, np.uint8)
-    for x, y in hist[info[:, _ALIVE] > 0, -1]:
-        cv2.circle(mask, (int(x), int(y)), int(spacing), 0, -1)
-    found = cv2.goodFeaturesToTrack(current, int(free.size), 0.01, spacing, mask=mask,
-                                    blockSize=5)
-    if found is None:
-        return
-    found = found[:, 0][: free.size]
-    rows = free[: len(found)]
-    hist[rows] = found[:, None, :]
-    info[rows] = 0.0
-    info[rows, _ALIVE] = 1.0
-
-
-def _hold(memory, risk, ttc, miss, bearing_x, bearing_y):
-    """Keeps this frame's outputs, for a repeated frame to give again."""
-    memory.risk, memory.ttc, memory.miss = risk[0], ttc[0], miss[0]
-    memory.bearing_x, memory.bearing_y = bearing_x[0], bearing_y[0]
-
+from ._corner_tracks import AGE, MEMORY, SPEED, STREAK, hold, next_streak, replenish, track
 
 def _groups(xy, cell, shape):
     """Connected groups of points on a grid of ``cell`` px (8-connected cells, OpenCV's
@@ -83,14 +25,6 @@ def _groups(xy, cell, shape):
     grid[gy, gx] = 1
     _, labels = cv2.connectedComponents(grid, connectivity=8)
     return labels[gy, gx]
-
-
-def _next_streak(streak, risky, gap, decay):
-    """The points' streaks after a frame ``gap`` intervals on: up by ``gap`` where the point
-    is in a risky group; elsewhere back to 0, or (``decay``) down by ``gap`` to no less than
-    0, so that one frame's regrouping does not undo a steady object's streak."""
-    rest = np.maximum(streak - gap, 0.0) if decay else np.zeros_like(streak)
-    return np.where(risky, streak + gap, rest)
 
 
 def _motion_groups(xy, moved, radius, max_diff):
@@ -135,8 +69,8 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
         memory.started = 1.0
         memory.gap = 0.0
         stamps[...] = 0.0
-        _hold(memory, risk, ttc, miss, bearing_x, bearing_y)
-        _replenish(current, hist, info, spacing)
+        hold(memory, risk, ttc, miss, bearing_x, bearing_y)
+        replenish(current, hist, info, spacing)
         return
     memory.gap += 1.0
     if not np.any(current != last):      # a repeated frame: nothing moved, hold
@@ -149,7 +83,7 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
     memory.gap = 0.0
     stamps[:-1] = stamps[1:]
     stamps[-1] = stamps[-2] + gap
-    live = _track(last, current, hist, info)
+    live = track(last, current, hist, info)
     last[...] = current
     if live.size >= 8:
         p0, p1 = hist[live, -2], hist[live, -1]
@@ -165,9 +99,9 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
             velocity = residual + scale * (p0 - centre)
             k = 1.0 - math.exp(-gap / (0.1 * fps))   # 0.1 s smoothing of each point's speed
             speed = np.hypot(*residual.T) * fps / gap
-            info[live, _SPEED] += k * (speed - info[live, _SPEED])
-            ripe = info[live, _AGE] >= window
-            moving = ripe & (info[live, _SPEED] > min_speed)
+            info[live, SPEED] += k * (speed - info[live, SPEED])
+            ripe = info[live, AGE] >= window
+            moving = ripe & (info[live, SPEED] > min_speed)
             best = (0.0, math.inf, math.inf, -1.0, -1.0)
             streak = np.zeros(live.size)
             if moving.sum() >= min_points:
@@ -202,14 +136,14 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                     r = approach_risk(tau, m, horizon, max_miss) * below
                     if r > 0.0:
                         streak[mine] = 1.0
-                    steady = min(1.0, float(np.median(info[rows, _STREAK])) / min_age) \
+                    steady = min(1.0, float(np.median(info[rows, STREAK])) / min_age) \
                         if min_age > 0 else 1.0
                     if r * steady > best[0]:
                         best = (r * steady, tau, m, (c[0] + 0.5) / w, (c[1] + 0.5) / h)
-            info[live, _STREAK] = _next_streak(info[live, _STREAK], streak > 0, gap, decay)
+            info[live, STREAK] = next_streak(info[live, STREAK], streak > 0, gap, decay)
             risk[0], ttc[0], miss[0], bearing_x[0], bearing_y[0] = best
-    _hold(memory, risk, ttc, miss, bearing_x, bearing_y)
-    _replenish(current, hist, info, spacing)
+    hold(memory, risk, ttc, miss, bearing_x, bearing_y)
+    replenish(current, hist, info, spacing)
 
 
 class FeatureLooms(Layer):

@@ -12,8 +12,7 @@ import numpy as np
 
 from loomgraph import Layer, LayerParams, Port, param
 from ._collision_course import approach_risk
-from .feature_looms import (MEMORY, _AGE, _STREAK, _hold, _next_streak, _replenish,
-                            _track)
+from ._corner_tracks import AGE, MEMORY, STREAK, hold, next_streak, replenish, track
 
 
 def _patch_motion(then, now, inlier_px):
@@ -64,8 +63,8 @@ def frontal_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
         memory.started = 1.0
         memory.gap = 0.0
         stamps[...] = 0.0
-        _hold(memory, risk, ttc, miss, bearing_x, bearing_y)
-        _replenish(current, hist, info, spacing)
+        hold(memory, risk, ttc, miss, bearing_x, bearing_y)
+        replenish(current, hist, info, spacing)
         return
     memory.gap += 1.0
     if not np.any(current != last):      # a repeated frame: nothing moved, hold
@@ -76,7 +75,7 @@ def frontal_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
     memory.gap = 0.0
     stamps[:-1] = stamps[1:]
     stamps[-1] = stamps[-2] + gap
-    live = _track(last, current, hist, info)
+    live = track(last, current, hist, info)
     last[...] = current
     if live.size >= 8:
         p0, p1 = hist[live, -2], hist[live, -1]
@@ -88,7 +87,7 @@ def frontal_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
             scale = math.hypot(fit[0, 0], fit[1, 0]) - 1.0
             centre = np.array([0.5 * (w - 1), 0.5 * (h - 1)])
             velocity = (p1 - (p0 @ fit[:, :2].T + fit[:, 2]) + scale * (p0 - centre)) * fps / gap
-            ripe = np.flatnonzero(info[live, _AGE] >= window)
+            ripe = np.flatnonzero(info[live, AGE] >= window)
             now, then = hist[live[ripe], -1], hist[live[ripe], -1 - window]
             span = stamps[-1] - stamps[-1 - window]   # the window, in frame intervals
             best = (0.0, math.inf, math.inf, -1.0, -1.0)
@@ -112,14 +111,14 @@ def frontal_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                 r = approach_risk(tau, m, horizon, max_miss)
                 if r > 0.0:
                     streak[mine] = True
-                steady = min(1.0, float(np.median(info[live[mine], _STREAK])) / min_age) \
+                steady = min(1.0, float(np.median(info[live[mine], STREAK])) / min_age) \
                     if min_age > 0 else 1.0
                 if r * steady > best[0]:
                     best = (r * steady, tau, m, (c[0] + 0.5) / w, (c[1] + 0.5) / h)
-            info[live, _STREAK] = _next_streak(info[live, _STREAK], streak, gap, decay)
+            info[live, STREAK] = next_streak(info[live, STREAK], streak, gap, decay)
             risk[0], ttc[0], miss[0], bearing_x[0], bearing_y[0] = best
-    _hold(memory, risk, ttc, miss, bearing_x, bearing_y)
-    _replenish(current, hist, info, spacing)
+    hold(memory, risk, ttc, miss, bearing_x, bearing_y)
+    replenish(current, hist, info, spacing)
 
 
 class FrontalLooms(Layer):

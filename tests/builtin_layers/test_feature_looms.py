@@ -135,9 +135,9 @@ def test_motion_linked_groups_still_find_a_looming_disk():
 
 
 def test_a_streak_restarts_or_decays_outside_a_risky_group():
-    from loomgraph.layers.feature_looms import _next_streak
+    from loomgraph.layers._corner_tracks import next_streak
     streak, risky = np.array([0.0, 3.0, 3.0, 1.0]), np.array([True, True, False, False])
-    assert _next_streak(streak, risky, 1.0, decay=False).tolist() == [1.0, 4.0, 0.0, 0.0]
-    assert _next_streak(streak, risky, 1.0, decay=True).tolist() == [1.0, 4.0, 2.0, 0.0]
+    assert next_streak(streak, risky, 1.0, decay=False).tolist() == [1.0, 4.0, 0.0, 0.0]
+    assert next_streak(streak, risky, 1.0, decay=True).tolist() == [1.0, 4.0, 2.0, 0.0]
     # after a repeated frame the step spans two intervals either way
-    assert _next_streak(streak, risky, 2.0, decay=True).tolist() == [2.0, 5.0, 1.0, 0.0]
+    assert next_streak(streak, risky, 2.0, decay=True).tolist() == [2.0, 5.0, 1.0, 0.0]

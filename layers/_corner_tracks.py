@@ -1,0 +1,77 @@
+"""The corner tracks shared by the sparse warning layers (``feature_looms``,
+``frontal_looms``; not from the thesis): a table of Shi–Tomasi corners followed frame to
+frame by Lucas–Kanade, each row with its positions over a window, and the numbers the layers
+keep from frame to frame."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from loomgraph import state_record
+
+# the columns of the point table (one row per tracked corner)
+ALIVE, AGE, STREAK, SPEED = range(4)
+# the numbers kept from frame to frame
+MEMORY = state_record(started=np.float64,   # 1 once a frame of this scene was seen, else 0
+                      gap=np.float64,       # frame intervals since the last new frame
+                      # the outputs of the last new frame, held over a repeated one
+                      risk=np.float64, ttc=np.float64, miss=np.float64,
+                      bearing_x=np.float64, bearing_y=np.float64)
+
+
+def track(last, current, hist, info):
+    """Follows the live points from ``last`` to ``current`` by pyramidal Lucas–Kanade
+    (OpenCV), forward–backward checked (a point must come back within 0.5 px); lost points
+    die.  Shifts each point's position history by one frame."""
+    live = np.flatnonzero(info[:, ALIVE] > 0)
+    hist[:, :-1] = hist[:, 1:]
+    if live.size == 0:
+        return live
+    p0 = hist[live, -2].astype(np.float32).reshape(-1, 1, 2)
+    p1, ok, _ = cv2.calcOpticalFlowPyrLK(last, current, p0, None, winSize=(15, 15), maxLevel=3)
+    back, ok2, _ = cv2.calcOpticalFlowPyrLK(current, last, p1, None, winSize=(15, 15),
+                                           maxLevel=3)
+    h, w = current.shape
+    q = p1[:, 0]
+    good = (ok[:, 0] == 1) & (ok2[:, 0] == 1) & \
+        (np.linalg.norm((back - p0)[:, 0], axis=1) < 0.5) & \
+        (q[:, 0] >= 0) & (q[:, 0] < w) & (q[:, 1] >= 0) & (q[:, 1] < h)
+    hist[live, -1] = q
+    info[live[~good]] = 0.0
+    info[live[good], AGE] += 1.0
+    return live[good]
+
+
+def replenish(current, hist, info, spacing):
+    """New Shi–Tomasi corners (OpenCV) in the free rows of the point table, at least
+    ``spacing`` px from the live points."""
+    free = np.flatnonzero(info[:, ALIVE] == 0)
+    if free.size < max(8, len(info) // 8):
+        return
+    mask = np.full(current.shape, 255, np.uint8)
+    for x, y in hist[info[:, ALIVE] > 0, -1]:
+        cv2.circle(mask, (int(x), int(y)), int(spacing), 0, -1)
+    found = cv2.goodFeaturesToTrack(current, int(free.size), 0.01, spacing, mask=mask,
+                                    blockSize=5)
+    if found is None:
+        return
+    found = found[:, 0][: free.size]
+    rows = free[: len(found)]
+    hist[rows] = found[:, None, :]
+    info[rows] = 0.0
+    info[rows, ALIVE] = 1.0
+
+
+def hold(memory, risk, ttc, miss, bearing_x, bearing_y):
+    """Keeps this frame's outputs, for a repeated frame to give again."""
+    memory.risk, memory.ttc, memory.miss = risk[0], ttc[0], miss[0]
+    memory.bearing_x, memory.bearing_y = bearing_x[0], bearing_y[0]
+
+
+def next_streak(streak, risky, gap, decay):
+    """The points' streaks after a frame ``gap`` intervals on: up by ``gap`` where the point
+    is in a risky group; elsewhere back to 0, or (``decay``) down by ``gap`` to no less than
+    0, so that one frame's regrouping does not undo a steady object's streak."""
+    rest = np.maximum(streak - gap, 0.0) if decay else np.zeros_like(streak)
+    return np.where(risky, streak + gap, rest)
