@@ -5,6 +5,8 @@ keep from frame to frame."""
 
 from __future__ import annotations
 
+import math
+
 import cv2
 import numpy as np
 
@@ -75,3 +77,45 @@ def next_streak(streak, risky, gap, decay):
     0, so that one frame's regrouping does not undo a steady object's streak."""
     rest = np.maximum(streak - gap, 0.0) if decay else np.zeros_like(streak)
     return np.where(risky, streak + gap, rest)
+
+
+def begin_frame(luminance, cut, outputs, hist, info, last, stamps, memory, spacing):
+    """A layer's frame, up to its own readout: the ``outputs`` (risk, ttc, miss,
+    bearing_x, bearing_y) set to "no risk", then
+    - on a ``cut`` (or the first frame) every point restarts and new corners are found;
+    - on a repeated frame (nothing moved) the last new frame's outputs are held;
+    in both cases None is returned, the frame done.  Otherwise the live points are followed
+    to this frame and ``(current, gap, live)`` returned: the frame as 8-bit grey, the frame
+    intervals since the last new frame (more than one after a repeated frame, so that
+    speeds stay per second and spans in seconds whatever the repeats), and the rows of the
+    points that were followed."""
+    risk, ttc, miss, bearing_x, bearing_y = outputs
+    current = np.clip(luminance, 0, 255).astype(np.uint8)
+    risk[0], ttc[0], miss[0], bearing_x[0], bearing_y[0] = 0.0, math.inf, math.inf, -1.0, -1.0
+    if cut[0] or memory.started == 0.0:
+        info[...] = 0.0                  # a new scene: every point starts afresh
+        last[...] = current
+        memory.started = 1.0
+        memory.gap = 0.0
+        stamps[...] = 0.0
+        end_frame(current, outputs, hist, info, memory, spacing)
+        return None
+    memory.gap += 1.0
+    if not np.any(current != last):      # a repeated frame: nothing moved, hold
+        risk[0], ttc[0], miss[0] = memory.risk, memory.ttc, memory.miss
+        bearing_x[0], bearing_y[0] = memory.bearing_x, memory.bearing_y
+        return None
+    gap = memory.gap
+    memory.gap = 0.0
+    stamps[:-1] = stamps[1:]
+    stamps[-1] = stamps[-2] + gap
+    live = track(last, current, hist, info)
+    last[...] = current
+    return current, gap, live
+
+
+def end_frame(current, outputs, hist, info, memory, spacing):
+    """A layer's frame, after its readout: the outputs kept for a repeated frame to give
+    again, and new corners found in the free rows of the point table."""
+    hold(memory, *outputs)
+    replenish(current, hist, info, spacing)

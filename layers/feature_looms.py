@@ -12,7 +12,8 @@ import numpy as np
 
 from loomgraph import Layer, LayerParams, Port, param
 from ._collision_course import approach_risk
-from ._corner_tracks import AGE, MEMORY, SPEED, STREAK, hold, next_streak, replenish, track
+from ._corner_tracks import (AGE, MEMORY, SPEED, STREAK, begin_frame, end_frame,
+                             next_streak)
 
 def _groups(xy, cell, shape):
     """Connected groups of points on a grid of ``cell`` px (8-connected cells, OpenCV's
@@ -61,30 +62,11 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                          fps, window, spacing, inlier_px, min_speed, cell, min_points,
                          horizon, max_miss, min_age, top, link, decay):
     h, w = luminance.shape
-    current = np.clip(luminance, 0, 255).astype(np.uint8)
-    risk[0], ttc[0], miss[0], bearing_x[0], bearing_y[0] = 0.0, math.inf, math.inf, -1.0, -1.0
-    if cut[0] or memory.started == 0.0:
-        info[...] = 0.0                  # a new scene: every point starts afresh
-        last[...] = current
-        memory.started = 1.0
-        memory.gap = 0.0
-        stamps[...] = 0.0
-        hold(memory, risk, ttc, miss, bearing_x, bearing_y)
-        replenish(current, hist, info, spacing)
+    outputs = (risk, ttc, miss, bearing_x, bearing_y)
+    begun = begin_frame(luminance, cut, outputs, hist, info, last, stamps, memory, spacing)
+    if begun is None:
         return
-    memory.gap += 1.0
-    if not np.any(current != last):      # a repeated frame: nothing moved, hold
-        risk[0], ttc[0], miss[0] = memory.risk, memory.ttc, memory.miss
-        bearing_x[0], bearing_y[0] = memory.bearing_x, memory.bearing_y
-        return
-    # the motion since the last new frame spans `gap` frame intervals (more than one after
-    # a repeated frame); speeds are per second and spans in seconds, whatever the repeats
-    gap = memory.gap
-    memory.gap = 0.0
-    stamps[:-1] = stamps[1:]
-    stamps[-1] = stamps[-2] + gap
-    live = track(last, current, hist, info)
-    last[...] = current
+    current, gap, live = begun
     if live.size >= 8:
         p0, p1 = hist[live, -2], hist[live, -1]
         fit, _ = cv2.estimateAffinePartial2D(p0, p1, method=cv2.RANSAC,
@@ -142,8 +124,7 @@ def feature_looms_kernel(luminance, cut, risk, ttc, miss, bearing_x, bearing_y,
                         best = (r * steady, tau, m, (c[0] + 0.5) / w, (c[1] + 0.5) / h)
             info[live, STREAK] = next_streak(info[live, STREAK], streak > 0, gap, decay)
             risk[0], ttc[0], miss[0], bearing_x[0], bearing_y[0] = best
-    hold(memory, risk, ttc, miss, bearing_x, bearing_y)
-    replenish(current, hist, info, spacing)
+    end_frame(current, outputs, hist, info, memory, spacing)
 
 
 class FeatureLooms(Layer):
