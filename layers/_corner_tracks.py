@@ -10,7 +10,7 @@ import math
 import cv2
 import numpy as np
 
-from loomgraph import state_record
+from loomgraph import LayerParams, Port, param, state_record
 
 # the columns of the point table (one row per tracked corner)
 ALIVE, AGE, STREAK, SPEED = range(4)
@@ -119,3 +119,48 @@ def end_frame(current, outputs, hist, info, memory, spacing):
     again, and new corners found in the free rows of the point table."""
     hold(memory, *outputs)
     replenish(current, hist, info, spacing)
+
+
+#: the layer state of the corner tracks: positions, the point table, the last frame, the
+#: frame stamps of the window and the numbers kept from frame to frame
+STATE = ("hist", "info", "last", "stamps", "memory")
+
+
+def ports(thing, miss_unit):
+    """The input and output ports of a sparse warning layer whose outputs describe its most
+    threatening ``thing`` (an object, a patch)."""
+    inputs = {"luminance": Port("frame", "luminance, grey levels 0..255"),
+              "cut": Port("flag", "true on a scene cut (every point restarts)", optional=True)}
+    outputs = {"risk": Port("scalar", f"collision risk of the most threatening {thing}, 0..1"),
+               "ttc": Port("scalar", "its time to contact τ, s (+inf: none)"),
+               "miss": Port("scalar", f"its lateral offset at contact, {miss_unit}"),
+               "bearing_x": Port("scalar", "its centre, fraction of the frame width (−1: none)"),
+               "bearing_y": Port("scalar", "its centre, fraction of the frame height (−1: none)")}
+    return inputs, outputs
+
+
+class CornerTrackParams(LayerParams):
+    """The corner tracks' parameters, shared by the sparse warning layers."""
+
+    max_points: int = param(400, ge=8, le=10000, doc="corners tracked at once")
+    window: float = param(0.25, gt=0, le=5, unit="s", choice=True,
+                          doc="span over which an object's growth is measured [choice]")
+    spacing: float = param(0.015, gt=0, le=0.5, unit="frame widths",
+                           doc="least distance between corners")
+    inlier_px: float = param(1.0, gt=0, le=50, unit="px",
+                             doc="RANSAC inlier distance of the camera's motion (an object's "
+                                 "fit: twice it)")
+
+
+def window_frames(params, context):
+    """The window in frames at the context's frame rate (at least one)."""
+    return max(1, int(round(params.window * context.fps)))
+
+
+def empty_tracks(params, context):
+    """Empty corner tracks: ``max_points`` rows, each with its positions over the window."""
+    frames = window_frames(params, context)
+    n = int(params.max_points)
+    return {"hist": np.zeros((n, frames + 1, 2)), "info": np.zeros((n, 4)),
+            "last": np.zeros((context.height, context.width), np.uint8),
+            "stamps": np.zeros(frames + 1), "memory": np.zeros(*MEMORY)}

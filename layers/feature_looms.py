@@ -10,10 +10,12 @@ from typing import Literal
 import cv2
 import numpy as np
 
-from loomgraph import Layer, LayerParams, Port, param
+from loomgraph import Layer, param
 from ._collision_course import approach_risk
-from ._corner_tracks import (AGE, MEMORY, SPEED, STREAK, begin_frame, end_frame,
-                             next_streak)
+from ._corner_tracks import (AGE, SPEED, STREAK, STATE, CornerTrackParams, begin_frame,
+                             empty_tracks, end_frame, next_streak, ports,
+                             window_frames)
+
 
 def _groups(xy, cell, shape):
     """Connected groups of points on a grid of ``cell`` px (8-connected cells, OpenCV's
@@ -164,23 +166,10 @@ class FeatureLooms(Layer):
     """
 
     name = "feature_looms"
-    inputs = {"luminance": Port("frame", "luminance, grey levels 0..255"),
-              "cut": Port("flag", "true on a scene cut (every point restarts)", optional=True)}
-    outputs = {"risk": Port("scalar", "collision risk of the most threatening object, 0..1"),
-               "ttc": Port("scalar", "its time to contact τ, s (+inf: none)"),
-               "miss": Port("scalar", "its lateral offset at contact, object widths"),
-               "bearing_x": Port("scalar", "its centre, fraction of the frame width (−1: none)"),
-               "bearing_y": Port("scalar", "its centre, fraction of the frame height (−1: none)")}
-    state = ("hist", "info", "last", "stamps", "memory")
+    inputs, outputs = ports("object", "object widths")
+    state = STATE
 
-    class Params(LayerParams):
-        max_points: int = param(400, ge=8, le=10000, doc="corners tracked at once")
-        window: float = param(0.25, gt=0, le=5, unit="s", choice=True,
-                              doc="span over which an object's scale change is measured [choice]")
-        spacing: float = param(0.015, gt=0, le=0.5, unit="frame widths",
-                               doc="least distance between corners")
-        inlier_px: float = param(1.0, gt=0, le=50, unit="px",
-                                 doc="RANSAC inlier distance of the camera's motion")
+    class Params(CornerTrackParams):
         min_speed: float = param(0.05, ge=0, le=10, unit="frame widths/s", choice=True,
                                  doc="residual speed from which a point moves on its own [choice]")
         cell: float = param(0.06, gt=0, le=1, unit="frame widths", choice=True,
@@ -209,16 +198,12 @@ class FeatureLooms(Layer):
 
     @classmethod
     def initial_state(cls, params, context):
-        frames = max(1, int(round(params.window * context.fps)))
-        n = int(params.max_points)
-        return {"hist": np.zeros((n, frames + 1, 2)), "info": np.zeros((n, 4)),
-                "last": np.zeros((context.height, context.width), np.uint8),
-                "stamps": np.zeros(frames + 1), "memory": np.zeros(*MEMORY)}
+        return empty_tracks(params, context)
 
     @staticmethod
     def constants(params, context):
         w = context.width
-        return (float(context.fps), max(1, int(round(params.window * context.fps))),
+        return (float(context.fps), window_frames(params, context),
                 max(2.0, float(params.spacing) * w), float(params.inlier_px),
                 float(params.min_speed) * w, float(params.cell) * w, int(params.min_points),
                 float(params.horizon), float(params.max_miss),

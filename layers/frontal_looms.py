@@ -10,9 +10,11 @@ from typing import Literal
 import cv2
 import numpy as np
 
-from loomgraph import Layer, LayerParams, Port, param
+from loomgraph import Layer, param
 from ._collision_course import approach_risk
-from ._corner_tracks import AGE, MEMORY, STREAK, begin_frame, end_frame, next_streak
+from ._corner_tracks import (AGE, STREAK, STATE, CornerTrackParams, begin_frame,
+                             empty_tracks, end_frame, next_streak, ports,
+                             window_frames)
 
 
 def _patch_motion(then, now, inlier_px):
@@ -117,9 +119,10 @@ class FrontalLooms(Layer):
     each, an affine motion ``p = A q + t`` from the positions ``window`` s ago ``q`` to now
     ``p`` is fitted by RANSAC (OpenCV's estimateAffine2D, inliers within ``2 · inlier_px``
     px, at least ``min_points`` of them).  Its expansion ``ln s = ½ ln det A`` gives
-    ``τ = window / ln s`` (the image of an approaching surface grows as 1/Z).  Its deformation, the trace-free symmetric part of
-    ``A``, ``√(((a₁₁ − a₂₂)/2)² + ((a₁₂ + a₂₁)/2)²)``, is 0 for a surface facing the camera
-    and about half of ``ln s`` for the road ahead, whose image grows twice as fast down the
+    ``τ = window / ln s`` (the image of an approaching surface grows as 1/Z).  Its
+    deformation, the trace-free symmetric part of ``A``,
+    ``√(((a₁₁ − a₂₂)/2)² + ((a₁₂ + a₂₁)/2)²)``, is 0 for a surface facing the camera and
+    about half of ``ln s`` for the road ahead, whose image grows twice as fast down the
     frame as across it (a ground point at image height y moves as ``ẏ ∝ y²``, ``ẋ ∝ x y``);
     a patch deforming by more than ``max_shear`` of its expansion is no object.  Course and
     risk as in ``feature_looms``: ``m = |ẋ| τ / width`` with ``ẋ`` the inliers' median image
@@ -134,24 +137,10 @@ class FrontalLooms(Layer):
     """
 
     name = "frontal_looms"
-    inputs = {"luminance": Port("frame", "luminance, grey levels 0..255"),
-              "cut": Port("flag", "true on a scene cut (every point restarts)", optional=True)}
-    outputs = {"risk": Port("scalar", "collision risk of the most threatening patch, 0..1"),
-               "ttc": Port("scalar", "its time to contact τ, s (+inf: none)"),
-               "miss": Port("scalar", "its lateral offset at contact, in its inliers' widths"),
-               "bearing_x": Port("scalar", "its centre, fraction of the frame width (−1: none)"),
-               "bearing_y": Port("scalar", "its centre, fraction of the frame height (−1: none)")}
-    state = ("hist", "info", "last", "stamps", "memory")
+    inputs, outputs = ports("patch", "in its inliers' widths")
+    state = STATE
 
-    class Params(LayerParams):
-        max_points: int = param(400, ge=8, le=10000, doc="corners tracked at once")
-        window: float = param(0.25, gt=0, le=5, unit="s", choice=True,
-                              doc="span over which a patch's expansion is measured [choice]")
-        spacing: float = param(0.015, gt=0, le=0.5, unit="frame widths",
-                               doc="least distance between corners")
-        inlier_px: float = param(1.0, gt=0, le=50, unit="px",
-                                 doc="RANSAC inlier distance of the camera's motion (a "
-                                     "patch's: twice it)")
+    class Params(CornerTrackParams):
         patch: float = param(0.12, gt=0, le=1, unit="frame widths", choice=True,
                              doc="side of the square patches scanned for expansion [choice]")
         large_patch: float = param(0.0, ge=0, le=1, unit="frame widths", choice=True,
@@ -177,16 +166,12 @@ class FrontalLooms(Layer):
 
     @classmethod
     def initial_state(cls, params, context):
-        frames = max(1, int(round(params.window * context.fps)))
-        n = int(params.max_points)
-        return {"hist": np.zeros((n, frames + 1, 2)), "info": np.zeros((n, 4)),
-                "last": np.zeros((context.height, context.width), np.uint8),
-                "stamps": np.zeros(frames + 1), "memory": np.zeros(*MEMORY)}
+        return empty_tracks(params, context)
 
     @staticmethod
     def constants(params, context):
         w = context.width
-        return (float(context.fps), max(1, int(round(params.window * context.fps))),
+        return (float(context.fps), window_frames(params, context),
                 max(2.0, float(params.spacing) * w), float(params.inlier_px),
                 float(params.patch) * w, float(params.large_patch) * w,
                 int(params.min_points), float(params.max_shear),

@@ -31,6 +31,15 @@ def _clip(name, fps=None):
     return frames, fps, contact_frame(params, fps), truth
 
 
+def assert_points_at_the_car(r, truth, margin=0.05):
+    """The first alarm's bearing lies on the colliding car's box (within ``margin`` of the
+    frame)."""
+    box = truth[r.alarm_frame]
+    bx, by = r.outputs["bearing_x"][r.alarm_frame], r.outputs["bearing_y"][r.alarm_frame]
+    assert box["x0"] / SIZE[1] - margin <= bx <= box["x1"] / SIZE[1] + margin, (bx, box)
+    assert box["y0"] / SIZE[0] - margin <= by <= box["y1"] / SIZE[0] + margin, (by, box)
+
+
 def _lead(graph, frames, fps, contact):
     r = graph.run(frames, fps=fps)
     assert r.alarm_frame is not None, f"no warning; risk peaked at {r.outputs['risk'].max():.2f}"
@@ -45,11 +54,7 @@ def test_a_car_cutting_in_is_warned_of_half_a_second_ahead_and_pointed_at(graph)
     assert r.alarm_frame is not None, f"no warning; risk peaked at {r.outputs['risk'].max():.2f}"
     lead = (contact - r.alarm_frame) / fps
     assert 0.5 <= lead <= 2.0, lead
-    box = truth[r.alarm_frame]
-    bx, by = r.outputs["bearing_x"][r.alarm_frame], r.outputs["bearing_y"][r.alarm_frame]
-    margin = 0.05
-    assert box["x0"] / SIZE[1] - margin <= bx <= box["x1"] / SIZE[1] + margin, (bx, box)
-    assert box["y0"] / SIZE[0] - margin <= by <= box["y1"] / SIZE[0] + margin, (by, box)
+    assert_points_at_the_car(r, truth)
 
 
 def test_a_car_passing_in_the_next_lane_raises_no_warning(graph):

@@ -7,7 +7,7 @@ import pytest
 import loomgraph
 
 from .conftest import GRAPHS
-from .test_warning_features import SIZE, _clip
+from .test_warning_features import _clip, assert_points_at_the_car
 
 
 @pytest.fixture(scope="module")
@@ -21,10 +21,7 @@ def _warning(graph, name, fps=None):
     frames, fps, contact, truth = _clip(name, fps)
     r = graph.run(frames, fps=fps)
     assert r.alarm_frame is not None, f"no warning; risk peaked at {r.outputs['risk'].max():.2f}"
-    box = truth[r.alarm_frame]
-    bx, by = r.outputs["bearing_x"][r.alarm_frame], r.outputs["bearing_y"][r.alarm_frame]
-    assert box["x0"] / SIZE[1] - 0.05 <= bx <= box["x1"] / SIZE[1] + 0.05, (bx, box)
-    assert box["y0"] / SIZE[0] - 0.05 <= by <= box["y1"] / SIZE[0] + 0.05, (by, box)
+    assert_points_at_the_car(r, truth)
     return (contact - r.alarm_frame) / fps
 
 

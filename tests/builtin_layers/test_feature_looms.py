@@ -28,10 +28,10 @@ def _frame(background, disk, cx, cy, r):
     return np.where(inside, spots, background[:SIZE[0], :SIZE[1]])
 
 
-def _run(growth, shift, frames=24, cut_at=None):
-    """Steps feature_looms on the disk; returns risk, ttc, miss, bearing_x, bearing_y per
-    frame."""
-    step = Stepper(FeatureLooms, size=SIZE, fps=FPS)
+def _run(growth, shift, frames=24, cut_at=None, layer=FeatureLooms, **params):
+    """Steps ``layer`` (feature_looms) on the disk; returns risk, ttc, miss, bearing_x,
+    bearing_y per frame."""
+    step = Stepper(layer, size=SIZE, fps=FPS, **params)
     background, disk = _texture(0), _texture(1)
     cx, cy, r = 80.0, 60.0, 22.0
     rows = []

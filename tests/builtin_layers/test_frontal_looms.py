@@ -6,22 +6,14 @@ import numpy as np
 from loomgraph.layers.frontal_looms import FrontalLooms, _patch_motion
 
 from ._stepper import Stepper
-from .test_feature_looms import FPS, GROWTH, SIZE, _frame, _texture
+from .test_feature_looms import FPS, GROWTH, SIZE, _texture
+from .test_feature_looms import _run as run_disk
 
 
 def _run(growth, shift, frames=24, cut_at=None):
-    """Steps frontal_looms on the textured disk of the feature_looms tests (a still
-    background); returns risk, ttc, miss, bearing_x, bearing_y per frame."""
-    step = Stepper(FrontalLooms, size=SIZE, fps=FPS, top=0.0)
-    background, disk = _texture(0), _texture(1)
-    cx, cy, r = 80.0, 60.0, 22.0
-    rows = []
-    for t in range(frames):
-        r *= 1.0 + growth
-        cx += shift
-        outs = step(_frame(background, disk, cx, cy, r), np.array([t == cut_at]))
-        rows.append([float(o[0]) for o in outs])
-    return np.array(rows), (cx, cy)
+    """frontal_looms stepped on the textured disk of the feature_looms tests (a still
+    background), scanning the whole frame: risk, ttc, miss, bearing_x, bearing_y per frame."""
+    return run_disk(growth, shift, frames, cut_at, layer=FrontalLooms, top=0.0)
 
 
 def test_a_looming_textured_disk_is_a_risk_with_its_time_to_contact_and_bearing():
